@@ -8,11 +8,13 @@ from typing import Any, TypeVar
 
 from omegaconf import DictConfig, OmegaConf
 
+from ahc.controllers import CONTROLLERS, LinearLaw
 from ahc.envs.heave_env import EnvConfig
+from ahc.evaluation.harness import Scenario
 from ahc.ocean.rao import load_rao
 from ahc.ocean.ship_motion import CraneGeometry, WinchHeaveModel
 from ahc.ocean.spectra import SeaState
-from ahc.signals import BandLimitedSignal, FlatSpectrum
+from ahc.signals import BandLimitedSignal, FlatSpectrum, OffsetProfile
 from ahc.winch import WinchParams
 
 T = TypeVar("T")
@@ -93,3 +95,23 @@ def build_noise(node: Mapping, dt: float) -> BandLimitedSignal | None:
 def build_disturbance(node: Mapping, dt: float) -> BandLimitedSignal | None:
     """External disturbance acceleration on zdot_w from the ``disturbance`` group, or None."""
     return _build_signal(node, dt, "disturbance", channels=1)
+
+
+def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
+    """The law of the ``controller`` group: ``kind`` (one of `CONTROLLERS`) and its tuning keys."""
+    values = to_dict(node)
+    kind = values.pop("kind", None)
+    if kind not in CONTROLLERS:
+        raise ValueError(f"controller.kind must be one of {list(CONTROLLERS)}, got {kind!r}")
+    config_cls, make = CONTROLLERS[kind]
+    return make(build(config_cls, values, "controller"), winch)
+
+
+def build_scenario(node: Mapping) -> Scenario:
+    """The case of the ``scenario`` group: ``name`` and ``reference`` (null or an offset profile)."""
+    values = to_dict(node)
+    _refuse_unknown(values, ("name", "reference"), "scenario")
+    if not isinstance(values.get("name"), str):
+        raise ValueError(f"scenario.name must be a string, got {values.get('name')!r}")
+    ref = values.get("reference")
+    return Scenario(values["name"], None if ref is None else build(OffsetProfile, ref, "scenario.reference"))

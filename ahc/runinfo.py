@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-PACKAGES = ("ahc", "torch", "torchrl", "tensordict", "hydra-core", "rerun-sdk", "pandas", "numpy", "scipy")
+PACKAGES = ("ahc", "torch", "torchrl", "tensordict", "hydra-core", "rerun-sdk", "pandas", "numpy", "scipy", "numba")
 
 
 @contextmanager
@@ -27,6 +27,9 @@ def atomic_path(path: Path) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # the permissions of a plainly created file, not mkstemp's 0600
     try:
         yield Path(tmp)
         os.replace(tmp, path)

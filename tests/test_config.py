@@ -8,6 +8,7 @@ from hydra import compose, initialize_config_module
 
 from ahc.config import (
     build,
+    build_controller,
     build_disturbance,
     build_env_config,
     build_heave_model,
@@ -62,3 +63,19 @@ def test_noise_and_disturbance_groups(cfg):
         build_noise({"kind": "pink"}, 0.1)
     with pytest.raises(ValueError, match="Nyquist"):
         build_noise({**cfg.noise}, 0.2)  # 30 rad/s > pi / 0.2
+
+
+@pytest.mark.parametrize("kind", ["pd", "feedforward", "lqi", "sliding_mode"])
+def test_controller_groups_equal_the_dataclass_defaults(kind):
+    from ahc.controllers import CONTROLLERS
+
+    with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
+        node = compose(config_name="evaluate", overrides=[f"controller={kind}"]).controller
+    config_cls, make = CONTROLLERS[kind]
+    law, default = build_controller(node, WinchParams()), make(config_cls(), WinchParams())
+    assert law.info == default.info and (law.D == default.D).all()
+    allowed = r"\['pd', 'feedforward', 'lqi', 'sliding_mode'\]"
+    with pytest.raises(ValueError, match=r"controller.kind must be one of " + allowed):
+        build_controller({"kind": "pid"}, WinchParams())
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['gain'\] in 'controller'"):
+        build_controller({**node, "gain": 1.0}, WinchParams())

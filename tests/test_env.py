@@ -160,6 +160,25 @@ def test_noise_is_measured_only_and_disturbance_enters_the_third_state():
     torch.testing.assert_close(obs[..., 1] - state[..., 2], torch.full((1, 20), -0.02))
 
 
+def test_a_reference_shifts_the_observation_and_the_reward():
+    from ahc.signals import OffsetProfile, OffsetReference
+
+    profile = OffsetProfile(amplitude=0.3, start=0.5, ramp=1.0, hold=1.0)
+    env = _env(batch=2, steps=40, initial_state="zero", seed=0, reference=OffsetReference(profile, 0.1))
+    td = env.rollout(40, policy=lambda td: td.set("action", torch.zeros(2, 1)), break_when_any_done=False)
+    t = td["next", "time"][0, :, 0].double().numpy()
+    r, rdot = profile.evaluate(t)
+    nxt = td["next"]
+    np.testing.assert_allclose(nxt["reference"][0].double().numpy(), np.stack([r, rdot], -1), atol=1e-6)
+    state, obs = nxt["winch_state"], nxt["observation"]
+    np.testing.assert_allclose((state[..., 3] - obs[..., 0])[0].numpy(), r, atol=1e-6)  # z_w - r observed
+    e = np.abs(obs[..., 0] + obs[..., 2]).numpy()  # |z_w + z_winch - r|
+    edot = np.abs(obs[..., 1] + obs[..., 3]).numpy()
+    expected = np.where(e <= 0.05, 1 - 20 * e - edot, -10 * e - 2 * edot)
+    np.testing.assert_allclose(nxt["reward"][..., 0].numpy(), expected, rtol=1e-5, atol=1e-5)
+    assert (td["reference"][:, 0] == 0).all()  # before the offset starts
+
+
 def test_actions_are_clipped_to_u_max_and_nan_is_refused():
     env = _env(batch=1, u_max=2.0, initial_state="zero", seed=0)
     td = env.rollout(30, policy=lambda td: td.set("action", torch.full((1, 1), 50.0)), break_when_any_done=False)

@@ -41,12 +41,16 @@ def test_installed_wheel_runs_the_app_outside_the_repo(wheel, tmp_path):
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(wheel)],
                    check=True, capture_output=True, timeout=300)
-    code = (
-        "import ahc.apps.simulate as s, pathlib; assert 'site' in pathlib.Path(s.__file__).parts, s.__file__;"
-        "import sys; sys.argv = ['ahc-simulate', 'sea_state=slight', 'waves.duration=100', 'hydra.run.dir=out'];"
-        "s.main()"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300,
-                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"})
-    assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "out" / "heave_stats.csv").is_file()
+    for app, args, result in (
+        ("simulate", "'sea_state=slight', 'waves.duration=100'", "heave_stats.csv"),
+        ("evaluate", "'sea_state=slight', 'waves.duration=100', 'controller=lqi', 'scenario=noise_low'", "metrics.csv"),
+    ):
+        code = (
+            f"import ahc.apps.{app} as s, pathlib; assert 'site' in pathlib.Path(s.__file__).parts, s.__file__;"
+            f"import sys; sys.argv = ['ahc-{app}', {args}, 'hydra.run.dir={app}'];"
+            "s.main()"
+        )
+        proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                              env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"})
+        assert proc.returncode == 0, proc.stderr
+        assert (tmp_path / app / result).is_file()

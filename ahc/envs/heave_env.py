@@ -4,6 +4,9 @@ Time alignment: the observation at step k is what sensors measure at t_k = k dt,
 [z_w(t_k), zdot_w(t_k), z_winch(t_k), zdot_winch(t_k)] (eq. 24), with measurement noise on the
 first two. The action u_p,k is held over [t_k, t_{k+1}) and the reward of the transition (eq. 26)
 is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced.
+With a reference (a commanded payload offset r(t), e.g. offset tracking) the observation carries
+z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
+computed from z_w + z_winch - r.
 """
 
 from __future__ import annotations
@@ -79,7 +82,8 @@ class HeaveCompensationEnv(EnvBase):
 
     Keys: ``observation`` (B, 4) measured [z_w, zdot_w, z_winch, zdot_winch]; ``winch_state``
     (B, 4) true [x_p, dp (MPa), zdot_w (m/s), z_w (m)]; ``heave`` (B, 2) true [z_winch, zdot_winch];
-    ``time`` (B, 1) [s]; ``action`` (B, 1) u_p; ``reward`` (B, 1).
+    ``time`` (B, 1) [s]; ``reference`` (B, 2) [r (m), rdot (m/s)] (zero without a reference
+    source); ``action`` (B, 1) u_p; ``reward`` (B, 1).
     """
 
     batch_locked = True
@@ -92,22 +96,27 @@ class HeaveCompensationEnv(EnvBase):
         batch_size: int = 1,
         noise: SignalSource | None = None,
         disturbance: SignalSource | None = None,
+        reference: SignalSource | None = None,
         device: torch.device | str | None = None,
         dtype: torch.dtype = torch.float32,
         seed: int | None = None,
     ):
         if not (isinstance(batch_size, int) and batch_size >= 1):
             raise ValueError(f"env.batch_size must be an integer >= 1, got {batch_size!r}")
-        for name, src in (("heave", heave), ("noise", noise), ("disturbance", disturbance)):
+        sources = (("heave", heave), ("noise", noise), ("disturbance", disturbance), ("reference", reference))
+        for name, src in sources:
             if src is not None and not math.isclose(src.dt, config.dt):
                 raise ValueError(f"{name} source has dt={src.dt} but env.dt={config.dt}")
         if noise is not None and noise.channels != 2:
             raise ValueError(f"noise must have 2 channels (z_w, zdot_w), got {noise.channels}")
         if disturbance is not None and disturbance.channels != 1:
             raise ValueError(f"disturbance must have 1 channel (on zdot_w), got {disturbance.channels}")
+        if reference is not None and reference.channels != 2:
+            raise ValueError(f"reference must have 2 channels (r, rdot), got {reference.channels}")
         super().__init__(batch_size=torch.Size([batch_size]), device=device)
         self.config, self.winch_params, self.dtype = config, winch, dtype
         self.heave_source, self.noise_source, self.disturbance_source = heave, noise, disturbance
+        self.reference_source = reference
         # Actions are checked here and recorded histories when loaded: no second check per step.
         self.stepper = WinchStepper(
             winch, config.dt, config.n_substeps, dtype=dtype, device=self.device, check_finite=False
@@ -126,6 +135,8 @@ class HeaveCompensationEnv(EnvBase):
         self._heave = torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)  # z, zdot
         self._noise = None if noise is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
         self._dist = None if disturbance is None else torch.zeros(config.episode_steps, 1, b, dtype=dtype, device=dev)
+        self._ref = None if reference is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
+        self._no_ref = torch.zeros(2, b, dtype=dtype, device=dev)
         self.set_seed(secrets.randbits(32) if seed is None else seed)  # leaves torch's global RNG alone
 
     # -- specs ---------------------------------------------------------------------------------
@@ -136,6 +147,7 @@ class HeaveCompensationEnv(EnvBase):
             winch_state=Unbounded(shape=(b, 4), dtype=f, device=dev),
             heave=Unbounded(shape=(b, 2), dtype=f, device=dev),
             time=Unbounded(shape=(b, 1), dtype=f, device=dev),
+            reference=Unbounded(shape=(b, 2), dtype=f, device=dev),
             shape=(b,),
             device=dev,
         )
@@ -182,8 +194,8 @@ class HeaveCompensationEnv(EnvBase):
             )
         heave = self._history(self._heave)
         out = self._observe(truncated, heave)
-        x = self._now.x
-        out.set("reward", compensation_reward(x[:, 3] + heave[0], x[:, 2] + heave[1])[:, None])
+        x, ref = self._now.x, out.get("reference").T
+        out.set("reward", compensation_reward(x[:, 3] + heave[0] - ref[0], x[:, 2] + heave[1] - ref[1])[:, None])
         return out
 
     # -- internals -----------------------------------------------------------------------------
@@ -195,6 +207,8 @@ class HeaveCompensationEnv(EnvBase):
             self._store(self._noise, ids, self.noise_source.sample(ids.cpu(), self._n_heave, gen))
         if self._dist is not None:
             self._store(self._dist, ids, self.disturbance_source.sample(ids.cpu(), self.config.episode_steps, gen))
+        if self._ref is not None:
+            self._store(self._ref, ids, self.reference_source.sample(ids.cpu(), self._n_heave, gen))
         if self.config.initial_state == "paper":
             lo = torch.tensor([-1.0, -1.0, -0.1, 0.0], dtype=torch.float64)
             hi = torch.tensor([1.0, 1.0, 0.1, 1.0], dtype=torch.float64)
@@ -236,6 +250,9 @@ class HeaveCompensationEnv(EnvBase):
         if self._noise is not None:
             noise = self._history(self._noise)
             z_w, zdot_w = z_w + noise[0], zdot_w + noise[1]
+        ref = self._no_ref if self._ref is None else self._history(self._ref)
+        if self._ref is not None:
+            z_w, zdot_w = z_w - ref[0], zdot_w - ref[1]
         b, f = self.batch_size[0], self.dtype
         if self._now.common_k is not None:
             time = torch.full((b, 1), self._now.common_k * self.config.dt, dtype=f, device=self.device)
@@ -248,6 +265,7 @@ class HeaveCompensationEnv(EnvBase):
                 "winch_state": self._now.x,
                 "heave": heave.T,
                 "time": time,
+                "reference": ref.T,
                 "done": truncated,
                 "terminated": torch.zeros_like(truncated),
                 "truncated": truncated,

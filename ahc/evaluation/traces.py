@@ -22,14 +22,17 @@ import torch
 
 from ahc.runinfo import atomic_path
 
-SIGNALS = ("z_winch", "z_w", "compensated", "u_p", "x_p", "pressure", "reward", "noise_z", "noise_zdot", "disturbance")
+SIGNALS = (
+    "z_winch", "z_w", "compensated", "reference", "u_p", "x_p", "pressure", "reward", "noise_z", "noise_zdot",
+    "disturbance",
+)
 
 #: Unit of each signal ("-": dimensionless).
-UNITS = dict(zip(SIGNALS, ("m", "m", "m", "-", "-", "MPa", "-", "m", "m/s", "m/s^2")))
+UNITS = dict(zip(SIGNALS, ("m", "m", "m", "m", "-", "-", "MPa", "-", "m", "m/s", "m/s^2")))
 
 #: Blueprint rows: view name -> the signals it plots.
 VIEWS = {
-    "heave": ("z_winch", "z_w", "compensated"),
+    "heave": ("z_winch", "z_w", "compensated", "reference"),
     "control": ("u_p", "x_p"),
     "pressure": ("pressure",),
     "reward": ("reward",),

@@ -115,9 +115,14 @@ class WinchHeaveModel:
         generator: torch.Generator | Sequence[int],
         device=None,
         dtype: torch.dtype = torch.float32,
+        component_dt: float | None = None,
     ) -> HeaveHistory:
-        """B independent winch heave histories of duration [s] at dt [s] (duration/dt + 1 samples)."""
-        comps = self.components(batch, duration, dt, generator, device)
+        """B independent winch heave histories of duration [s] at dt [s] (duration/dt + 1 samples).
+
+        component_dt [s] (default dt) sets the default number of components (see `components`): the
+        same components, generator and component_dt give the same sea sampled on any grid dt.
+        """
+        comps = self.components(batch, duration, component_dt or dt, generator, device)
         n_samples = int(round(duration / dt)) + 1
         c = comps.complex_amplitude() * self.transfer(comps)
         # z and zdot in one synthesis call: the rate is the same sum with i omega_n c_n.

@@ -117,6 +117,16 @@ class WinchStepper:
         W_d = {0: None, 1: col(d_held), n: col(W_d)}
         return {k: (W_x, W_p, W_d[k], c) for k in (0, 1, n)}
 
+    def substep_matrices(self) -> dict[str, float | np.ndarray]:
+        """The sub-step law in plain float64 numpy (column form), for other executors of this model:
+        p' = clamp(a p + b u, +-x_p_max), x' = M x + w p' + e (gravity_accel + d) with x' [0] = p'.
+        Keys a, b, M (4, 4), w (4,), e (4,), gravity_accel [m/s^2], x_p_max, h [s]."""
+        M, w, e = self._sub
+        return {
+            "a": self._a, "b": self._b, "M": M.copy(), "w": w.copy(), "e": e.copy(),
+            "gravity_accel": float(self.params.gravity_accel), "x_p_max": self._lim, "h": self.h,
+        }
+
     @property
     def dt(self) -> float:
         """Control step [s]."""

@@ -1,0 +1,104 @@
+"""ahc-evaluate: one controller in one case over sea states x seeds -> metrics.csv, psd.csv, traces.rrd.
+
+    ahc-evaluate                                            # PD, compensation, the paper's four seas
+    ahc-evaluate controller=feedforward scenario=noise_high seeds=[0,1,2]
+    ahc-evaluate scenario=offset_tracking sea_state=moderate waves.duration=1000
+    ahc-evaluate heave=file heave.path=/data/mru.csv heave.dt=0.1
+    rerun runs/evaluate/<date>/traces.rrd                   # open the traces in the viewer
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import hydra
+import pandas as pd
+import torch
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from ahc.config import (
+    build_controller, build_disturbance, build_heave_model, build_noise, build_scenario, build_sea_states,
+    build_winch, to_dict,
+)
+from ahc.evaluation.harness import (
+    exogenous, metrics_table, psd_table, resample_record, run_law, signals, synthetic_heave, trace_dict,
+)
+from ahc.evaluation.traces import write_traces
+from ahc.ocean.recorded import load_heave_csv
+from ahc.runinfo import atomic_write_csv, write_run_record
+
+HEAVE_SOURCES = ("synthetic", "file")
+
+
+def _seeds(cfg: DictConfig) -> list[int]:
+    seeds = list(cfg.seeds) if not isinstance(cfg.seeds, int) else [cfg.seeds]
+    if not seeds or not all(isinstance(s, int) and s >= 0 for s in seeds):
+        raise ValueError(f"seeds must be a non-empty list of integers >= 0, got {seeds!r}")
+    return seeds
+
+
+def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
+    """Run the configured evaluation; returns {metrics, psd, traces, time_s, elapsed_s}."""
+    torch.set_num_threads(int(cfg.threads))
+    winch = build_winch(cfg.winch)
+    law = build_controller(cfg.controller, winch)
+    scenario = build_scenario(cfg.scenario)
+    noise, dist = build_noise(cfg.noise, law.dt), build_disturbance(cfg.disturbance, law.dt)
+    if cfg.heave.source not in HEAVE_SOURCES:
+        raise ValueError(f"heave.source must be one of {HEAVE_SOURCES}, got {cfg.heave.source!r}")
+    seeds = _seeds(cfg)
+    t0 = time.perf_counter()
+    if cfg.heave.source == "file":
+        h = load_heave_csv(cfg.heave.path, float(cfg.heave.dt), cfg.heave.rate)
+        record_dt = h.dt
+        z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, law.dt)
+        seas, runs = (str(cfg.heave.name),) * len(seeds), tuple(seeds)
+        z, zdot = z.repeat(len(seeds), 0), zdot.repeat(len(seeds), 0)
+    else:
+        waves = to_dict(cfg.waves)
+        record_dt = float(waves["dt"])
+        seas_cfg = build_sea_states(cfg.sea_state)
+        models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
+        seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, law.dt)
+    exo = exogenous(
+        seas, runs, z, zdot, record_dt, law.dt,
+        None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
+    )
+    rollout = run_law(law, exo, winch, int(cfg.n_substeps))
+    sig = signals(exo, rollout)
+    table = metrics_table(exo, sig, law.name, scenario, winch, law.u_max)
+    choices = choices or {}
+    table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
+    table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
+    return {
+        "metrics": table, "psd": psd_table(exo, sig, law.name, scenario), "traces": trace_dict(exo, sig),
+        "time_s": (torch.arange(sig["z_winch"].shape[1], dtype=torch.float64) * record_dt).numpy(),
+        "elapsed_s": time.perf_counter() - t0,
+    }
+
+
+@hydra.main(version_base="1.3", config_path="pkg://ahc.conf", config_name="evaluate")
+def main(cfg: DictConfig) -> None:
+    hc = HydraConfig.get()
+    out = Path(hc.runtime.output_dir)
+    write_run_record(out, cfg, _seeds(cfg)[0])
+    result = evaluate(cfg, dict(hc.runtime.choices))
+    # Traces and PSDs first, metrics.csv last: a run with metrics.csv is complete.
+    if cfg.traces:
+        write_traces(out / "traces.rrd", result["time_s"], result["traces"], recording_name=out.name)
+    atomic_write_csv(out / "psd.csv", result["psd"])
+    atomic_write_csv(out / "metrics.csv", result["metrics"])
+    columns = ["sea_state", "seed", "controller", "scenario", "compensation_pct", "compensated_rms_m",
+               "u_saturated_pct", "swash_saturated_pct"]
+    columns += [c for c in ("tracking_rms_m", "snr_db") if c in result["metrics"]]
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(result["metrics"][columns].round(3).to_string(index=False))
+    print(f"simulated in {result['elapsed_s']:.2f} s; results: {out / 'metrics.csv'}")
+    if cfg.traces:
+        print(f"traces: rerun {out / 'traces.rrd'}")
+
+
+if __name__ == "__main__":
+    main()

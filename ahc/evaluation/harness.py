@@ -1,0 +1,256 @@
+"""Evaluate a controller in a case: batched closed-loop runs over sea states x seeds, metrics, PSDs, traces.
+
+The exogenous signals of one evaluation (`Exogenous`) are drawn once, on the controller's step dt,
+from the same components as the paper-grid records (waves.dt, 0.1 s): a controller at 100 Hz and a
+policy at 10 Hz face the same sea, noise and disturbance. Metrics, PSDs and traces are computed on
+the record grid (every `stride`-th sample), as the paper's Table 3 on its 0.1 s samples.
+Time alignment: the compensated motion at t_k is z_w(t_k) + z_winch(t_k) with z_w the true winch
+state at t_k; the control u_k applied over [t_k, t_k+1) is computed from measurements at t_k.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import torch
+
+from ahc.controllers.law import LinearLaw
+from ahc.envs.reward import compensation_reward
+from ahc.evaluation import metrics
+from ahc.evaluation.fast_loop import run_linear_law
+from ahc.ocean.ship_motion import WinchHeaveModel
+from ahc.signals import FlatSpectrum, OffsetProfile, band_limited
+from ahc.winch import WinchParams
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A test case of the paper (section 5): its name, and the commanded offset (offset tracking) or None.
+    Noise and disturbance are chosen beside it (config groups ``noise``, ``disturbance``)."""
+
+    name: str = "compensation"
+    reference: OffsetProfile | None = None
+
+
+@dataclass(frozen=True)
+class Exogenous:
+    """What the controller faces, (B, K) on t_k = k dt: run b is (sea_states[b], seeds[b]).
+
+    z, zdot: true winch heave [m], rate [m/s]; noise (B, K, 2) on measured z_w [m], zdot_w [m/s];
+    disturbance (B, K) [m/s^2]; reference (B, K, 2) [r (m), rdot (m/s)]; None where absent.
+    stride: samples per record step (metrics grid dt * stride).
+    """
+
+    sea_states: tuple[str, ...]
+    seeds: tuple[int, ...]
+    dt: float
+    stride: int
+    z: np.ndarray
+    zdot: np.ndarray
+    noise: np.ndarray | None = None
+    disturbance: np.ndarray | None = None
+    reference: np.ndarray | None = None
+
+    @property
+    def labels(self) -> list[str]:
+        return [f"{sea}/seed_{seed}" for sea, seed in zip(self.sea_states, self.seeds)]
+
+
+def _seed(seed: int, sea_index: int, stream: int) -> int:
+    """An independent 32-bit seed per (seed, sea state, stream: 0 heave, 1 noise, 2 disturbance)."""
+    return int(np.random.SeedSequence([seed, sea_index, stream]).generate_state(1)[0])
+
+
+def check_stride(record_dt: float, dt: float) -> int:
+    """record_dt / dt as an integer, or a ValueError naming both steps."""
+    stride = round(record_dt / dt)
+    if stride < 1 or not math.isclose(stride * dt, record_dt, rel_tol=1e-9):
+        raise ValueError(f"the control step {dt} s must divide the record step {record_dt} s")
+    return stride
+
+
+def synthetic_heave(
+    models: Mapping[str, WinchHeaveModel], seeds: Sequence[int], duration: float, record_dt: float, dt: float
+) -> tuple[tuple[str, ...], tuple[int, ...], np.ndarray, np.ndarray]:
+    """(sea_states, seeds, z, zdot) for every (sea state, seed), sea states outer, (B, K) at dt [s]:
+    the components of records at record_dt sampled at dt. Each realisation has its own seed, so
+    adding a sea state or a seed does not change the others."""
+    check_stride(record_dt, dt)
+    if not seeds:
+        raise ValueError("seeds is empty: give at least one seed")
+    seas, runs, z, zdot = [], [], [], []
+    for i, (name, model) in enumerate(models.items()):
+        for seed in seeds:
+            h = model.sample(1, duration, dt, [_seed(seed, i, 0)], dtype=torch.float64, component_dt=record_dt)
+            seas.append(name)
+            runs.append(int(seed))
+            z.append(h.z[0].numpy())
+            zdot.append(h.zdot[0].numpy())
+    return tuple(seas), tuple(runs), np.stack(z), np.stack(zdot)
+
+
+def resample_record(z: np.ndarray, zdot: np.ndarray, record_dt: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Recorded heave z [m], rate [m/s] (B, K) at record_dt -> (B, K') at dt by linear interpolation."""
+    check_stride(record_dt, dt)
+    t = np.arange(z.shape[1]) * record_dt
+    fine = np.arange(round(t[-1] / dt) + 1) * dt
+    return tuple(np.stack([np.interp(fine, t, row) for row in x]) for x in (z, zdot))
+
+
+def exogenous(
+    sea_states: Sequence[str],
+    seeds: Sequence[int],
+    z: np.ndarray,
+    zdot: np.ndarray,
+    record_dt: float,
+    dt: float,
+    noise: FlatSpectrum | None = None,
+    disturbance: FlatSpectrum | None = None,
+    reference: OffsetProfile | None = None,
+) -> Exogenous:
+    """Complete heave histories (B, K) at dt with noise, disturbance and reference, each realisation
+    seeded from its (seed, sea state) (the sea states' order of first appearance)."""
+    b, n = z.shape
+    duration = (n - 1) * dt
+    index = {name: i for i, name in enumerate(dict.fromkeys(sea_states))}
+    nz, dist = [], []
+    for sea, seed in zip(sea_states, seeds):
+        if noise is not None:
+            gen = torch.Generator().manual_seed(_seed(seed, index[sea], 1))
+            nz.append(band_limited(noise, 1, duration, dt, gen, channels=2)[0].numpy())
+        if disturbance is not None:
+            gen = torch.Generator().manual_seed(_seed(seed, index[sea], 2))
+            dist.append(band_limited(disturbance, 1, duration, dt, gen)[0, :, 0].numpy())
+    ref = None
+    if reference is not None:
+        r, rdot = reference.evaluate(np.arange(n) * dt)
+        ref = np.broadcast_to(np.stack([r, rdot], axis=-1), (b, n, 2)).copy()
+    return Exogenous(
+        tuple(sea_states), tuple(int(s) for s in seeds), dt, check_stride(record_dt, dt), z, zdot,
+        np.stack(nz) if nz else None, np.stack(dist) if dist else None, ref,
+    )
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """states (B, K, 4) [x_p, dp (MPa), zdot_w, z_w] at t_k; actions (B, K) u_p over [t_k, t_k+1)."""
+
+    states: np.ndarray
+    actions: np.ndarray
+
+
+def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1) -> Rollout:
+    """The closed loop from rest (zero winch state) in the compiled kernel."""
+    if not math.isclose(law.dt, exo.dt, rel_tol=1e-9):
+        raise ValueError(f"controller {law.name} runs at dt = {law.dt} s but the signals are at {exo.dt} s")
+    r = run_linear_law(
+        law, exo.z, exo.zdot, winch, n_substeps, noise=exo.noise, disturbance=exo.disturbance,
+        reference=exo.reference,
+    )
+    return Rollout(r.states, r.actions)
+
+
+def run_policy(
+    policy, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1, u_max: float = 10.0,
+    transform=None, dtype: torch.dtype = torch.float64,
+) -> Rollout:
+    """The closed loop of any TorchRL policy through `HeaveCompensationEnv` at exo.dt, from rest.
+
+    transform: an env transform the policy needs (e.g. `controller_primer`). Slower than `run_law`
+    (the env's per-step overhead, docs/benchmarks.md) but it runs whatever acts on the env's keys.
+    """
+    from torchrl.envs import TransformedEnv
+
+    from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave, RecordedSignal
+
+    b, k = exo.z.shape
+    cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero")
+
+    def record(x, name):
+        return None if x is None else RecordedSignal(torch.as_tensor(x), exo.dt, random_window=False, name=name)
+
+    env = HeaveCompensationEnv(
+        RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), exo.dt, random_window=False), cfg, winch,
+        batch_size=b, noise=record(exo.noise, "noise"), disturbance=record(exo.disturbance, "disturbance"),
+        reference=record(exo.reference, "reference"), dtype=dtype, seed=0,
+    )
+    if transform is not None:
+        env = TransformedEnv(env, transform)
+    with torch.no_grad():
+        td = env.rollout(k - 1, policy, break_when_any_done=False)
+    states = torch.cat([td["winch_state"], td["next", "winch_state"][:, -1:]], dim=1)
+    actions = torch.cat([td["action"][..., 0], torch.full((b, 1), float("nan"), dtype=dtype)], dim=1)
+    return Rollout(states.numpy(), actions.numpy())
+
+
+def signals(exo: Exogenous, rollout: Rollout) -> dict[str, np.ndarray]:
+    """Named (B, K') histories on the record grid (units as `ahc.evaluation.traces.UNITS`)."""
+    s = exo.stride
+    st = rollout.states[:, ::s]
+    z, zdot = exo.z[:, ::s], exo.zdot[:, ::s]
+    ref = np.zeros((*z.shape, 2)) if exo.reference is None else exo.reference[:, ::s]
+    compensated = st[..., 3] + z
+    reward = compensation_reward(
+        torch.as_tensor(compensated - ref[..., 0]), torch.as_tensor(st[..., 2] + zdot - ref[..., 1])
+    ).numpy()
+    out = {
+        "z_winch": z, "z_w": st[..., 3], "compensated": compensated, "reference": ref[..., 0],
+        "u_p": rollout.actions[:, ::s], "x_p": st[..., 0], "pressure": st[..., 1], "reward": reward,
+    }
+    if exo.noise is not None:
+        out["noise_z"], out["noise_zdot"] = exo.noise[:, ::s, 0], exo.noise[:, ::s, 1]
+    if exo.disturbance is not None:
+        out["disturbance"] = exo.disturbance[:, ::s]
+    return out
+
+
+def metrics_table(
+    exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario, winch: WinchParams,
+    u_max: float,
+) -> pd.DataFrame:
+    """One row per run: the paper's metrics (section 5) and ours, on the record grid."""
+    record_dt = exo.dt * exo.stride
+    z, err = sig["z_winch"], sig["compensated"] - sig["reference"]
+    rows = {
+        "sea_state": exo.sea_states, "seed": exo.seeds, "controller": controller, "scenario": scenario.name,
+        "compensation_pct": metrics.heave_compensation_pct(z, err),
+        "uncompensated_rms_m": metrics.rms(z), "compensated_rms_m": metrics.rms(err),
+        "compensated_max_abs_m": metrics.max_abs(err),
+        "u_saturated_pct": 100 * metrics.saturation_fraction(sig["u_p"], u_max),
+        "swash_saturated_pct": 100 * metrics.saturation_fraction(sig["x_p"], winch.x_p_max),
+        "rms_control_effort": metrics.rms_control_effort(sig["u_p"]),
+        "mean_reward": sig["reward"].mean(axis=-1),
+        "control_dt_s": exo.dt, "duration_s": (z.shape[1] - 1) * record_dt,
+    }
+    if scenario.reference is not None:
+        p = scenario.reference
+        t = np.arange(z.shape[1]) * record_dt
+        window = (t >= p.start) & (t <= p.end)
+        rows["tracking_rms_m"] = metrics.tracking_rms_error(sig["compensated"][:, window], sig["reference"][:, window])
+    if "noise_z" in sig:
+        rows["snr_db"] = metrics.snr_db(z, sig["noise_z"])
+    return pd.DataFrame(rows)
+
+
+def psd_table(exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario) -> pd.DataFrame:
+    """Welch PSDs [m^2 s/rad] of the compensated motion about the reference and of the uncompensated
+    heave, long format: one row per run and frequency [rad/s]."""
+    dt = exo.dt * exo.stride
+    omega, s_comp = metrics.psd(sig["compensated"] - sig["reference"], dt)
+    _, s_unc = metrics.psd(sig["z_winch"], dt)
+    n = len(omega)
+    return pd.DataFrame({
+        "sea_state": np.repeat(exo.sea_states, n), "seed": np.repeat(exo.seeds, n),
+        "controller": controller, "scenario": scenario.name,
+        "omega_rad_s": np.tile(omega, len(exo.seeds)),
+        "psd_compensated": np.asarray(s_comp).reshape(-1), "psd_uncompensated": np.asarray(s_unc).reshape(-1),
+    })
+
+
+def trace_dict(exo: Exogenous, sig: Mapping[str, np.ndarray]) -> dict[str, dict[str, np.ndarray]]:
+    """{run label: {signal: (K',)}} for `ahc.evaluation.traces.write_traces`."""
+    return {label: {k: v[b] for k, v in sig.items()} for b, label in enumerate(exo.labels)}

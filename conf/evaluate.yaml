@@ -1,0 +1,26 @@
+# ahc-evaluate: a controller in a case (scenario) over sea states x seeds; writes metrics.csv,
+# psd.csv and traces.rrd next to the resolved config. Cases set noise and disturbance (scenario=...);
+# either can be overridden after it (noise=high).
+defaults:
+  - heave: synthetic
+  - sea_state: paper
+  - ship: kcs
+  - waves: paper
+  - winch: paper
+  - controller: pd
+  - noise: none
+  - disturbance: none
+  - scenario: compensation
+  - _self_
+
+seeds: [0]          # one realisation of sea, noise and disturbance per seed and sea state
+n_substeps: 1       # winch sub-steps per control step
+traces: true        # write traces.rrd (Rerun)
+threads: 2          # torch.set_num_threads
+
+hydra:
+  run:
+    dir: runs/evaluate/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: runs/evaluate-multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}

@@ -1,0 +1,78 @@
+"""ahc-evaluate end to end: outputs (metrics.csv, psd.csv, traces.rrd, run record), cases, refusals."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ahc.evaluation.traces import read_traces
+
+ARGS = ["waves.duration=400", "threads=1"]
+
+
+def _run(tmp_path, *overrides, name="run"):
+    out = tmp_path / name
+    cmd = [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={out}", *ARGS, *overrides]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300), out
+
+
+def test_evaluate_writes_metrics_psd_traces_and_run_record(tmp_path):
+    proc, out = _run(tmp_path, "controller=feedforward", "scenario=offset_tracking", "seeds=[0,1]")
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_csv(out / "metrics.csv")
+    assert list(table[["sea_state", "seed"]].itertuples(index=False, name=None)) == [
+        (sea, seed) for sea in ("slight", "moderate", "rough", "very_rough") for seed in (0, 1)
+    ]
+    for column in ("sea_state", "controller", "scenario", "seed", "compensation_pct", "tracking_rms_m", "noise"):
+        assert column in table
+    assert set(table["controller"]) == {"feedforward"} and set(table["scenario"]) == {"offset_tracking"}
+    assert (table["compensation_pct"] > 80).all()
+    calm = table[table.sea_state != "very_rough"]  # the very rough sea saturates the winch
+    assert (calm["tracking_rms_m"] < 0.05).all()
+    psd = pd.read_csv(out / "psd.csv")
+    assert len(psd) == len(table) * psd["omega_rad_s"].nunique()
+    runs = read_traces(out / "traces.rrd")
+    assert set(runs) == {f"{sea}/seed_{s}" for sea in table["sea_state"] for s in (0, 1)}
+    moderate = runs["moderate/seed_1"]
+    assert len(moderate["compensated"]) == 4001 and moderate["__time__"][-1] == pytest.approx(400.0)
+    np.testing.assert_allclose(moderate["compensated"], moderate["z_w"] + moderate["z_winch"], atol=1e-12)
+    assert moderate["reference"].max() == pytest.approx(1.0)
+    row = table[(table.sea_state == "moderate") & (table.seed == 1)].iloc[0]
+    rms = np.sqrt(np.mean((moderate["compensated"] - moderate["reference"]) ** 2))
+    assert row["compensated_rms_m"] == pytest.approx(rms, rel=1e-6)
+    record = json.loads((out / "run.json").read_text())
+    assert record["seed"] == 0 and "numba" in record["versions"]
+    again, out2 = _run(tmp_path, "controller=feedforward", "scenario=offset_tracking", "seeds=[0,1]", name="again")
+    assert again.returncode == 0
+    pd.testing.assert_frame_equal(table, pd.read_csv(out2 / "metrics.csv"))
+
+
+def test_noise_case_reports_the_snr_and_an_override_after_the_case_wins(tmp_path):
+    proc, out = _run(tmp_path, "scenario=noise_low", "noise=high", "sea_state=moderate", "traces=false")
+    assert proc.returncode == 0, proc.stderr
+    row = pd.read_csv(out / "metrics.csv").iloc[0]
+    assert (row["scenario"], row["noise"], row["disturbance"]) == ("noise_low", "high", "none")
+    # SNR from the spectra alone: RMS of the heave vs sqrt(1e-3 (30 - 3.14)) of the noise
+    assert row["snr_db"] == pytest.approx(20 * np.log10(row["uncompensated_rms_m"] / np.sqrt(1e-3 * 26.86)), abs=0.5)
+    assert not (out / "traces.rrd").exists()
+
+
+@pytest.mark.parametrize(
+    "override,message",
+    [
+        ("controller=pid", "Available options"),
+        ("controller.kp=-1", "controller.kp must be a finite number >= 0"),
+        ("controller.dt=0.1", "controller.dt = 0.1 s is too coarse"),
+        ("scenario=offset_tracking scenario.reference.ramp=0", "scenario.reference.ramp must be a finite number > 0"),
+        ("seeds=[]", "seeds must be a non-empty list"),
+        ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
+    ],
+)
+def test_bad_input_is_refused_with_the_key_named_and_no_metrics_written(tmp_path, override, message):
+    proc, out = _run(tmp_path, *override.split())
+    assert proc.returncode != 0
+    assert message in proc.stderr
+    assert not (out / "metrics.csv").exists()
