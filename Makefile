@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/ahc-simulate
+	$(VENV)/bin/ahc-evaluate -m controller=pd,feedforward,lqi,sliding_mode
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check ahc tests bench scripts --select E,F,W
@@ -24,6 +24,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(VENV)/bin/python bench/wave_synthesis.py
 	$(VENV)/bin/python bench/env_throughput.py
+	$(VENV)/bin/python bench/evaluate_speed.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info
