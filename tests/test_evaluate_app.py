@@ -60,6 +60,18 @@ def test_noise_case_reports_the_snr_and_an_override_after_the_case_wins(tmp_path
     assert not (out / "traces.rrd").exists()
 
 
+def test_a_recorded_history_is_evaluated_like_a_synthetic_one(tmp_path):
+    t = np.arange(3001) * 0.1
+    csv = tmp_path / "mru.csv"
+    csv.write_text("heave_m\n" + "\n".join(f"{0.5 * np.sin(0.7 * ti):.9f}" for ti in t))
+    proc, out = _run(tmp_path, "heave=file", f"heave.path={csv}", "controller=lqi", "traces=false")
+    assert proc.returncode == 0, proc.stderr
+    row = pd.read_csv(out / "metrics.csv").iloc[0]
+    assert (row["sea_state"], row["duration_s"]) == ("recorded", 300.0)
+    assert row["uncompensated_rms_m"] == pytest.approx(0.5 / np.sqrt(2), rel=0.01)
+    assert row["compensation_pct"] > 95
+
+
 @pytest.mark.parametrize(
     "override,message",
     [

@@ -107,3 +107,13 @@ def test_same_seed_same_numbers():
         out.append(metrics_table(exo, signals(exo, run_law(law, exo)), "pd", Scenario(), WinchParams(), 10.0))
     assert out[0].equals(out[1])
     assert torch.get_num_threads() >= 1
+
+
+@pytest.mark.parametrize("level", ["low", "high"])
+def test_snr_of_a_synthetic_sea_matches_the_spectra(level):
+    # eq. (29) from the records vs from the spectra alone: RMS^2 = integral of |H|^2 S, and S0 (w2 - w1)
+    model, noise = MODELS["moderate"], PAPER_NOISE[level]
+    seas, seeds, z, zdot = synthetic_heave({"moderate": model}, [0, 1], 10000.0, 0.1, 0.1)
+    exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1, noise)
+    spectral = 20 * np.log10(model.spectral_rms() / np.sqrt(noise.variance()))
+    np.testing.assert_allclose(metrics.snr_db(exo.z, exo.noise[..., 0]), spectral, atol=0.5)
