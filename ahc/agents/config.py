@@ -1,0 +1,49 @@
+"""Agent settings (the ``agent`` config group). Defaults: DDPG as in the paper's section 4."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+AGENTS = ("ddpg", "td3")
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """kind: ddpg | td3; critic: paper | paper_code (networks.CRITICS); actor_lr, critic_lr (Adam);
+    tau: soft target update rate; gamma: discount; batch_size; buffer_size (replay, transitions);
+    ou_theta, ou_sigma: Ornstein-Uhlenbeck exploration noise on u_p (DDPG; TD3 uses Gaussian
+    noise of std ``expl_sigma``); obs_scale: divide the observation by these 4 numbers (1 = none);
+    policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates."""
+
+    kind: str = "ddpg"
+    critic: str = "paper"
+    actor_lr: float = 1e-3
+    critic_lr: float = 2e-3
+    tau: float = 0.005
+    gamma: float = 0.998
+    batch_size: int = 128
+    buffer_size: int = 50000
+    ou_theta: float = 0.15
+    ou_sigma: float = 0.0005
+    expl_sigma: float = 0.1
+    obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
+    policy_noise: float = 0.2
+    noise_clip: float = 0.5
+    policy_delay: int = 2
+
+    def __post_init__(self) -> None:
+        if self.kind not in AGENTS:
+            raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
+        object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
+        for key in ("actor_lr", "critic_lr", "tau", "gamma", "ou_theta", "ou_sigma", "expl_sigma",
+                    "policy_noise", "noise_clip"):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"agent.{key} must be a finite number >= 0, got {v!r}")
+        if not (0 < self.tau <= 1 and 0 < self.gamma < 1):
+            raise ValueError(f"agent.tau must be in (0, 1] and agent.gamma in (0, 1), got {self.tau}, {self.gamma}")
+        for key in ("batch_size", "buffer_size", "policy_delay"):
+            v = getattr(self, key)
+            if not (isinstance(v, int) and v >= 1):
+                raise ValueError(f"agent.{key} must be an integer >= 1, got {v!r}")

@@ -1,0 +1,85 @@
+"""The paper's networks (section 4), composed from TorchRL modules.
+
+Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] -> (optional fixed scaling) ->
+MLP 4 -> 256 -> 256 -> 1 (ReLU) -> ``TanhModule`` to [-u_max, u_max]. Critic: the observation through
+a 64-unit branch and the action through a 32-unit branch, concatenated, then 512 units, then Q
+(the paper's text); ``critic: paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+from tensordict.nn import TensorDictModule, TensorDictSequential
+from torch import nn
+from torchrl.modules import MLP, TanhModule, ValueOperator
+
+#: critic variant -> (state branch, action branch, joint layers)
+CRITICS = {
+    "paper": ((64,), (32,), (512,)),
+    "paper_code": ((32, 32), (32,), (256, 256)),
+}
+
+
+class ObservationScale(nn.Module):
+    """obs / scale, with a fixed per-feature scale (1 = no scaling): z and zdot differ by orders of
+    magnitude between sea states, and a network learns faster on features of order one."""
+
+    def __init__(self, scale: Sequence[float]):
+        super().__init__()
+        scale = torch.as_tensor(scale, dtype=torch.float32)
+        if scale.shape != (4,) or not bool(torch.isfinite(scale).all() and (scale > 0).all()):
+            raise ValueError(f"agent.obs_scale must be 4 finite numbers > 0, got {scale.tolist()}")
+        self.register_buffer("scale", scale)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs / self.scale
+
+
+class TwoBranchCritic(nn.Module):
+    """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU)."""
+
+    def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0):
+        super().__init__()
+        if variant not in CRITICS:
+            raise ValueError(f"agent.critic must be one of {list(CRITICS)}, got {variant!r}")
+        state, action, joint = CRITICS[variant]
+        self.scale, self.u_max = ObservationScale(obs_scale), float(u_max)
+        self.state = MLP(in_features=4, out_features=state[-1], num_cells=list(state[:-1]),
+                         activation_class=nn.ReLU, activate_last_layer=True)
+        self.action = MLP(in_features=1, out_features=action[-1], num_cells=list(action[:-1]),
+                          activation_class=nn.ReLU, activate_last_layer=True)
+        self.joint = MLP(in_features=state[-1] + action[-1], out_features=1, num_cells=list(joint),
+                         activation_class=nn.ReLU)
+
+    def forward(self, observation: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        s, a = self.state(self.scale(observation)), self.action(action / self.u_max)
+        return self.joint(torch.cat([s, a], dim=-1))
+
+
+def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256)):
+    """Deterministic actor: ``observation`` -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
+    net = nn.Sequential(
+        ObservationScale(obs_scale),
+        MLP(in_features=4, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU),
+    )
+    return TensorDictSequential(
+        TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
+        TanhModule(in_keys=["param"], out_keys=["action"], low=-u_max, high=u_max),
+    )
+
+
+def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4) -> ValueOperator:
+    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max), in_keys=["observation", "action"])
+
+
+class DeterministicPolicy(nn.Module):
+    """The actor as a plain module obs (B, 4) -> u_p (B, 1): for fast evaluation and export."""
+
+    def __init__(self, net: nn.Module, u_max: float):
+        super().__init__()
+        self.net, self.u_max = net, float(u_max)
+
+    def forward(self, observation: torch.Tensor) -> torch.Tensor:
+        return self.u_max * torch.tanh(self.net(observation))

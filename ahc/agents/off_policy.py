@@ -1,0 +1,78 @@
+"""DDPG (Algorithm 1 of the paper) and TD3 from TorchRL's losses: networks, targets, exploration, optimisers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from tensordict.nn import TensorDictSequential
+from torchrl.data import Bounded
+from torchrl.modules import AdditiveGaussianModule, OrnsteinUhlenbeckProcessModule
+from torchrl.objectives import DDPGLoss, SoftUpdate, TD3Loss
+
+from ahc.agents.config import AgentConfig
+from ahc.agents.networks import DeterministicPolicy, make_actor, make_critic
+
+
+@dataclass
+class Agent:
+    """What a training loop needs: the actor (TensorDictModule), the exploration policy, the loss
+    (which holds the online and target networks), its target updater and the two optimisers."""
+
+    config: AgentConfig
+    actor: TensorDictSequential
+    exploration: TensorDictSequential
+    loss: torch.nn.Module
+    target_updater: SoftUpdate
+    actor_optim: torch.optim.Optimizer
+    critic_optim: torch.optim.Optimizer
+    u_max: float
+
+    updates: int = 0
+
+    def update(self, batch) -> dict[str, float]:
+        """One gradient step of the critic (and of the actor: every step for DDPG, every
+        ``policy_delay`` steps for TD3), then the soft target update. The actor's loss uses detached
+        critic parameters, so both losses backpropagate together before either optimiser steps."""
+        losses = self.loss(batch)
+        critic_loss = losses["loss_value"] if self.config.kind == "ddpg" else losses["loss_qvalue"]
+        actor_step = self.config.kind == "ddpg" or self.updates % self.config.policy_delay == 0
+        self.critic_optim.zero_grad(set_to_none=True)
+        self.actor_optim.zero_grad(set_to_none=True)
+        (critic_loss + losses["loss_actor"] if actor_step else critic_loss).backward()
+        self.critic_optim.step()
+        if actor_step:
+            self.actor_optim.step()
+            self.target_updater.step()
+        self.updates += 1
+        return {k: float(v) for k, v in losses.items() if k.startswith("loss")}
+
+    def policy(self) -> DeterministicPolicy:
+        """The deterministic actor as a plain module obs (B, 4) -> u_p (B, 1) (shares the weights)."""
+        return DeterministicPolicy(self.actor[0].module, self.u_max)
+
+
+def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu") -> Agent:
+    spec = Bounded(-u_max, u_max, shape=(1,))
+    actor = make_actor(u_max, cfg.obs_scale)
+    critic = make_critic(cfg.critic, u_max, cfg.obs_scale)
+    if cfg.kind == "ddpg":
+        noise = OrnsteinUhlenbeckProcessModule(
+            spec=spec, theta=cfg.ou_theta, sigma=cfg.ou_sigma, eps_init=1.0, eps_end=1.0, dt=1.0, safe=True,
+        )
+        loss = DDPGLoss(actor, critic, delay_actor=True, delay_value=True)
+    else:
+        noise = AdditiveGaussianModule(spec=spec, sigma_init=1.0, sigma_end=1.0, std=cfg.expl_sigma * u_max)
+        loss = TD3Loss(
+            actor, critic, action_spec=spec, policy_noise=cfg.policy_noise * u_max,
+            noise_clip=cfg.noise_clip * u_max, delay_actor=True, delay_qvalue=True,
+        )
+    loss.make_value_estimator(gamma=cfg.gamma)
+    exploration = TensorDictSequential(actor, noise)
+    critic_params = loss.value_network_params if cfg.kind == "ddpg" else loss.qvalue_network_params
+    return Agent(
+        cfg, actor, exploration, loss, SoftUpdate(loss, tau=cfg.tau),
+        torch.optim.Adam(list(loss.actor_network_params.flatten_keys().values()), lr=cfg.actor_lr),
+        torch.optim.Adam(list(critic_params.flatten_keys().values()), lr=cfg.critic_lr),
+        float(u_max),
+    )
