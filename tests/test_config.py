@@ -79,3 +79,16 @@ def test_controller_groups_equal_the_dataclass_defaults(kind):
         build_controller({"kind": "pid"}, WinchParams())
     with pytest.raises(ValueError, match=r"unknown key\(s\) \['gain'\] in 'controller'"):
         build_controller({**node, "gain": 1.0}, WinchParams())
+
+
+def test_agent_groups_build_the_documented_variants():
+    from ahc.agents import AgentConfig
+    from ahc.apps.train import build_agent_config
+
+    with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
+        names = ("ddpg", "ddpg_paper_code", "td3")
+        cfgs = {a: compose(config_name="train", overrides=[f"agent={a}"]).agent for a in names}
+    assert build_agent_config(cfgs["ddpg"]) == AgentConfig()
+    paper_code = build_agent_config(cfgs["ddpg_paper_code"])
+    assert (paper_code.kind, paper_code.critic, paper_code.tau) == ("ddpg", "paper_code", 0.001)
+    assert build_agent_config(cfgs["td3"]).kind == "td3"

@@ -152,7 +152,7 @@ def test_failed_write_is_atomic(tmp_path, monkeypatch):
     def send_then_fail(rec, time_s, traces):
         rec.send_columns("/new/reward", [rr.TimeColumn("sim_time", duration=time_s)], rr.Scalars.columns(scalars=T))
         rec.flush()
-        assert len(list(tmp_path.glob(".traces.rrd.*.tmp"))) == 1  # the partial file exists until cleanup
+        assert len(list(tmp_path.glob(".traces.rrd.*.tmp.rrd"))) == 1  # the partial file exists until cleanup
         raise RuntimeError("simulated failure mid-write")
 
     monkeypatch.setattr(tr, "_send", send_then_fail)

@@ -75,11 +75,32 @@ def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) 
 
 
 class DeterministicPolicy(nn.Module):
-    """The actor as a plain module obs (B, 4) -> u_p (B, 1): for fast evaluation and export."""
+    """A snapshot of the actor as a plain module: observation (B, 4) -> u_p (B, 1) in [-u_max, u_max].
 
-    def __init__(self, net: nn.Module, u_max: float):
+    The same function as the TorchRL actor (ReLU MLP, then u_max tanh), written as a chain of
+    ``addmm`` on copied weights: about twice as fast per call as the module tree at small batches
+    (the evaluation's 4-16 envs), free of torchrl for export, and unaffected by further training.
+    """
+
+    def __init__(self, scale: torch.Tensor, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor],
+                 u_max: float):
         super().__init__()
-        self.net, self.u_max = net, float(u_max)
+        self.register_buffer("scale", scale.detach().clone())
+        for i, (w, b) in enumerate(zip(weights, biases)):  # buffers w0, b0, w1, ...: x @ w_i + b_i
+            self.register_buffer(f"w{i}", w.detach().T.contiguous())
+            self.register_buffer(f"b{i}", b.detach().clone())
+        self.n_layers, self.u_max = len(weights), float(u_max)
+
+    @classmethod
+    def from_actor(cls, actor: TensorDictSequential, u_max: float) -> "DeterministicPolicy":
+        net = actor[0].module
+        linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
+        return cls(net[0].scale, [m.weight for m in linears], [m.bias for m in linears], u_max)
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
-        return self.u_max * torch.tanh(self.net(observation))
+        buffers, h = self._buffers, observation / self.scale
+        for i in range(self.n_layers):
+            h = torch.addmm(buffers[f"b{i}"], h, buffers[f"w{i}"])
+            if i < self.n_layers - 1:
+                h = h.relu()
+        return self.u_max * torch.tanh(h)

@@ -45,11 +45,11 @@ class Agent:
             self.actor_optim.step()
             self.target_updater.step()
         self.updates += 1
-        return {k: float(v) for k, v in losses.items() if k.startswith("loss")}
+        return {k: float(v.detach()) for k, v in losses.items() if k.startswith("loss")}
 
     def policy(self) -> DeterministicPolicy:
-        """The deterministic actor as a plain module obs (B, 4) -> u_p (B, 1) (shares the weights)."""
-        return DeterministicPolicy(self.actor[0].module, self.u_max)
+        """A snapshot of the deterministic actor as a plain module obs (B, 4) -> u_p (B, 1)."""
+        return DeterministicPolicy.from_actor(self.actor, self.u_max)
 
 
 def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu") -> Agent:

@@ -10,26 +10,58 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import hydra
 import pandas as pd
 import torch
 from hydra.core.hydra_config import HydraConfig
+from hydra.utils import to_absolute_path
 from omegaconf import DictConfig
 
 from ahc.config import (
     build_controller, build_disturbance, build_heave_model, build_noise, build_scenario, build_sea_states,
     build_winch, to_dict,
 )
+from ahc.agents.export import load_policy
 from ahc.evaluation.harness import (
-    exogenous, metrics_table, psd_table, resample_record, run_law, signals, synthetic_heave, trace_dict,
+    Exogenous, Rollout, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law, signals,
+    synthetic_heave, trace_dict,
 )
+from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
 from ahc.ocean.recorded import load_heave_csv
 from ahc.runinfo import atomic_write_csv, write_run_record
 
 HEAVE_SOURCES = ("synthetic", "file")
+
+
+@dataclass(frozen=True)
+class Runner:
+    """A controller ready to run: its name, control step dt [s], bound u_max and closed loop."""
+
+    name: str
+    dt: float
+    u_max: float
+    run: Callable[[Exogenous], Rollout]
+
+
+def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
+    """A classical law (`build_controller`) or, with ``kind: policy``, a trained policy from
+    ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at."""
+    if to_dict(node).get("kind") != "policy":
+        law = build_controller(node, winch)
+        return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
+    values = to_dict(node)
+    unknown = sorted(set(values) - {"kind", "path"})
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in 'controller'; allowed for kind policy: ['kind', 'path']")
+    policy, meta = load_policy(to_absolute_path(str(values.get("path"))))
+    steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
+    return Runner(str(meta.get("agent", "policy")), float(meta["dt"]), u_max,
+                  lambda exo: run_actor(policy, exo, winch, steps, u_max))
 
 
 def _seeds(cfg: DictConfig) -> list[int]:
@@ -43,9 +75,10 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     """Run the configured evaluation; returns {metrics, psd, traces, time_s, elapsed_s}."""
     torch.set_num_threads(int(cfg.threads))
     winch = build_winch(cfg.winch)
-    law = build_controller(cfg.controller, winch)
+    controller = build_runner(cfg.controller, winch, int(cfg.n_substeps))
     scenario = build_scenario(cfg.scenario)
-    noise, dist = build_noise(cfg.noise, law.dt), build_disturbance(cfg.disturbance, law.dt)
+    dt = controller.dt
+    noise, dist = build_noise(cfg.noise, dt), build_disturbance(cfg.disturbance, dt)
     if cfg.heave.source not in HEAVE_SOURCES:
         raise ValueError(f"heave.source must be one of {HEAVE_SOURCES}, got {cfg.heave.source!r}")
     seeds = _seeds(cfg)
@@ -53,7 +86,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     if cfg.heave.source == "file":
         h = load_heave_csv(cfg.heave.path, float(cfg.heave.dt), cfg.heave.rate)
         record_dt = h.dt
-        z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, law.dt)
+        z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, dt)
         seas, runs = (str(cfg.heave.name),) * len(seeds), tuple(seeds)
         z, zdot = z.repeat(len(seeds), 0), zdot.repeat(len(seeds), 0)
     else:
@@ -61,19 +94,18 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         record_dt = float(waves["dt"])
         seas_cfg = build_sea_states(cfg.sea_state)
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
-        seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, law.dt)
+        seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
     exo = exogenous(
-        seas, runs, z, zdot, record_dt, law.dt,
+        seas, runs, z, zdot, record_dt, dt,
         None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
     )
-    rollout = run_law(law, exo, winch, int(cfg.n_substeps))
-    sig = signals(exo, rollout)
-    table = metrics_table(exo, sig, law.name, scenario, winch, law.u_max)
+    sig = signals(exo, controller.run(exo))
+    table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
     return {
-        "metrics": table, "psd": psd_table(exo, sig, law.name, scenario), "traces": trace_dict(exo, sig),
+        "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario), "traces": trace_dict(exo, sig),
         "time_s": (torch.arange(sig["z_winch"].shape[1], dtype=torch.float64) * record_dt).numpy(),
         "elapsed_s": time.perf_counter() - t0,
     }

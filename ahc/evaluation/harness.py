@@ -10,6 +10,7 @@ state at t_k; the control u_k applied over [t_k, t_k+1) is computed from measure
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -152,6 +153,45 @@ def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), 
         reference=exo.reference,
     )
     return Rollout(r.states, r.actions)
+
+
+@torch.no_grad()
+def run_actor(
+    actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
+    u_max: float = 10.0, dtype: torch.dtype = torch.float32,
+) -> Rollout:
+    """The closed loop of a plain module observation (B, 4) -> u_p (B, 1) (a trained actor) at exo.dt,
+    from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] with
+    noise, u clipped to u_max, n_substeps winch sub-steps) without its per-step TensorDict overhead."""
+    from ahc.winch import WinchStepper
+
+    b, k = exo.z.shape
+    stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=dtype, check_finite=False)
+
+    def col(x, default=0.0):
+        return torch.full((k, b), default, dtype=dtype) if x is None else torch.as_tensor(x, dtype=dtype).T.contiguous()
+
+    z, zdot = col(exo.z), col(exo.zdot)
+    nz = col(None) if exo.noise is None else col(exo.noise[..., 0])
+    nzd = col(None) if exo.noise is None else col(exo.noise[..., 1])
+    r = col(None) if exo.reference is None else col(exo.reference[..., 0])
+    rd = col(None) if exo.reference is None else col(exo.reference[..., 1])
+    d = None if exo.disturbance is None else col(exo.disturbance)
+    # observation = x @ select + offset: [z_w + noise - r, zdot_w + noise - rdot, z_winch, zdot_winch]
+    offset = torch.stack([nz - r, nzd - rd, z, zdot], dim=-1)  # (k, b, 4)
+    select = torch.zeros(4, 4, dtype=dtype)
+    select[3, 0] = select[2, 1] = 1.0
+    net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
+    x = torch.zeros(b, 4, dtype=dtype)
+    states = torch.empty(k, b, 4, dtype=dtype)
+    actions = torch.empty(k, b, dtype=dtype)
+    for i in range(k):
+        states[i] = x
+        obs = torch.addmm(offset[i], x, select)
+        u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
+        actions[i] = u
+        x = stepper.step(x, u, None if d is None else d[i])
+    return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
 
 
 def run_policy(

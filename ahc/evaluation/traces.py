@@ -189,3 +189,27 @@ def _chunk_columns(batch: pa.RecordBatch) -> tuple[np.ndarray, np.ndarray]:
     if len(values) != len(times):
         raise ValueError(f"entity {batch.schema.metadata[b'rerun:entity_path'].decode()}: not one scalar per row")
     return times, values.astype(np.float64)
+
+
+#: Learning-curve columns written by `write_learning_curve` (entity /learning/<column>).
+LEARNING_COLUMNS = ("reward", "reward_mean30", "compensation_pct")
+
+
+def write_learning_curve(path: str | Path, curve, application_id: str = "ahc") -> Path:
+    """A Rerun recording of a training run's learning curve (a DataFrame with ``episode`` and
+    `LEARNING_COLUMNS`): one ``rr.Scalars`` column per entity /learning/<column> on the sequence
+    timeline ``episode`` (the paper's Fig. 6: episode reward and its mean over the last 30)."""
+    path = Path(path)
+    rec = rr.RecordingStream(application_id, recording_id=uuid.uuid4())
+    with atomic_path(path) as tmp:
+        try:
+            rec.save(tmp)
+            rec.send_recording_name(path.stem)
+            episodes = np.asarray(curve["episode"], dtype=np.int64)
+            for column in LEARNING_COLUMNS:
+                values = np.asarray(curve[column], dtype=np.float64)
+                rec.send_columns(f"/learning/{column}", indexes=[rr.TimeColumn("episode", sequence=episodes)],
+                                 columns=rr.Scalars.columns(scalars=values))
+        finally:
+            rec.disconnect()
+    return path

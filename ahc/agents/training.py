@@ -1,0 +1,244 @@
+"""Off-policy training of DDPG/TD3 on the batched env: collection, replay, updates, held-out
+evaluation, checkpoints and resume.
+
+Per collector batch (``frames_per_batch`` transitions from ``envs`` winches stepped together, each
+replaying a random window of a pool of training histories): extend the replay buffer, run
+``utd_ratio`` gradient updates per collected transition, log the finished episodes (reward of eq. 26
+and compensation %), and every ``eval_every`` transitions evaluate the deterministic policy on
+held-out histories of every sea state (`ahc.evaluation.harness.run_actor`), keeping the best policy
+by the compensation on ``select_on``. Checkpoints (`torchrl.checkpoint`) hold the networks and their
+targets, optimisers, replay buffer, RNG states and counters, so ``resume`` continues a killed run
+to the same frame and update counts. The env itself is re-seeded on resume (a new episode starts).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from torchrl.checkpoint import Checkpoint, GlobalRNGState, RunCheckpointer, StopOnSignal
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.envs import InitTracker, TransformedEnv
+from torchrl.record.loggers import CSVLogger
+
+from ahc.agents.export import export_policy
+from ahc.agents.off_policy import Agent
+from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
+from ahc.runinfo import atomic_write_csv
+from ahc.winch import WinchParams
+
+#: What a transition keeps in the replay buffer.
+REPLAY_KEYS = ("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
+               ("next", "terminated"))
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """envs: winches stepped together; total_frames: transitions to collect (the paper: 150 episodes
+    x 3000); frames_per_batch: transitions per collector batch (all envs); init_random_frames:
+    uniform random actions first; utd_ratio: gradient updates per transition; pool_records,
+    pool_duration [s]: the training histories (the paper: one of 300 s); eval_every: transitions
+    between held-out evaluations; checkpoint_every: transitions between checkpoints; select_on: the
+    sea state whose held-out compensation selects the best policy; sea_state: the training sea."""
+
+    sea_state: str = "moderate"
+    envs: int = 8
+    total_frames: int = 450_000
+    frames_per_batch: int = 800
+    init_random_frames: int = 2000
+    utd_ratio: float = 1.0
+    pool_records: int = 16
+    pool_duration: float = 3000.0
+    eval_every: int = 20_000
+    checkpoint_every: int = 20_000
+    select_on: str = "moderate"
+
+    def __post_init__(self) -> None:
+        for key in ("envs", "total_frames", "frames_per_batch", "pool_records", "eval_every", "checkpoint_every"):
+            v = getattr(self, key)
+            if not (isinstance(v, int) and v >= 1):
+                raise ValueError(f"train.{key} must be an integer >= 1, got {v!r}")
+        if not (isinstance(self.init_random_frames, int) and self.init_random_frames >= 0):
+            raise ValueError(f"train.init_random_frames must be an integer >= 0, got {self.init_random_frames!r}")
+        if self.frames_per_batch % self.envs:
+            raise ValueError(
+                f"train.frames_per_batch ({self.frames_per_batch}) must be a multiple of train.envs ({self.envs})"
+            )
+        if not (math.isfinite(self.utd_ratio) and self.utd_ratio > 0):
+            raise ValueError(f"train.utd_ratio must be a finite number > 0, got {self.utd_ratio!r}")
+        if not (math.isfinite(self.pool_duration) and self.pool_duration > 0):
+            raise ValueError(f"train.pool_duration must be a finite number > 0 s, got {self.pool_duration!r}")
+
+
+@dataclass
+class RunState:
+    """Counters and tables that a checkpoint carries (JSON-compatible)."""
+
+    frames: int = 0
+    updates: int = 0
+    episodes: int = 0
+    best: float = -math.inf
+    best_frames: int = -1
+    curve: list = field(default_factory=list)        # one row per finished episode
+    validation: list = field(default_factory=list)   # one row per (evaluation, sea state)
+    episode_acc: list = field(default_factory=list)  # per env: [sum reward, sum c^2, sum z^2, steps]
+
+    def state_dict(self) -> dict:
+        return dict(self.__dict__)
+
+    def load_state_dict(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+
+class Trainer:
+    """Trains ``agent`` in ``out`` (learning_curve.csv, validation.csv, policy/, checkpoints/, csv logs)."""
+
+    def __init__(
+        self, agent: Agent, cfg: TrainConfig, env_cfg: EnvConfig, winch: WinchParams, pool: RecordedHeave,
+        validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
+        resume_path: Path | None = None, run_config: dict | None = None,
+    ):
+        self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
+        self.pool, self.validation, self.out, self.seed = pool, validation, Path(out), seed
+        self.scenario, self.noise, self.disturbance = scenario, noise, disturbance
+        self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
+        self.replay = TensorDictReplayBuffer(
+            storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
+        )
+        self.logger = CSVLogger(exp_name="logs", log_dir=str(self.out))
+        self.checkpoint = Checkpoint(
+            loss=agent.loss, actor_optim=agent.actor_optim, critic_optim=agent.critic_optim,
+            target_updater=agent.target_updater, exploration=agent.exploration[1], replay_buffer=self.replay,
+            run_state=self.state, rng=GlobalRNGState(), config=run_config or {},
+        )
+        self.checkpointer = RunCheckpointer(
+            self.checkpoint, directory=self.out / "checkpoints", interval=cfg.checkpoint_every, keep_last=2,
+            optional=("replay_buffer",), resume_path=resume_path,
+        )
+
+    def _env(self) -> TransformedEnv:
+        env = HeaveCompensationEnv(
+            self.pool, self.env_cfg, self.winch, batch_size=self.cfg.envs, noise=self.noise,
+            disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames,
+        )
+        return TransformedEnv(env, InitTracker())  # is_init: the OU noise restarts with each episode
+
+    def evaluate(self) -> pd.DataFrame:
+        """The deterministic policy on the held-out histories: one row per sea state and seed."""
+        exo = self.validation
+        rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max)
+        table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
+                              self.env_cfg.u_max)
+        table.insert(0, "frames", self.state.frames)
+        return table
+
+    def _episodes(self, batch) -> list[dict]:
+        """Finished episodes of a batch (envs, T): reward sum and compensation %, per env in order."""
+        nxt = batch["next"]
+        reward = nxt["reward"][..., 0].double().numpy()
+        c = (nxt["winch_state"][..., 3] + nxt["heave"][..., 0] - nxt["reference"][..., 0]).double().numpy()
+        z = nxt["heave"][..., 0].double().numpy()
+        done = nxt["done"][..., 0].numpy()
+        rows, steps = [], done.shape[1]
+        for i, acc in enumerate(self.state.episode_acc):
+            ends = [int(e) + 1 for e in np.flatnonzero(done[i])]
+            bounds = [0, *ends] + ([] if ends and ends[-1] == steps else [steps])
+            for start, end in zip(bounds[:-1], bounds[1:]):
+                acc[0] += float(reward[i, start:end].sum())
+                acc[1] += float((c[i, start:end] ** 2).sum())
+                acc[2] += float((z[i, start:end] ** 2).sum())
+                acc[3] += end - start
+                if done[i, end - 1]:
+                    self.state.episodes += 1
+                    comp = 100 * (1 - math.sqrt(acc[1] / acc[2])) if acc[2] > 0 else math.nan
+                    rows.append({"episode": self.state.episodes, "frames": self.state.frames, "reward": acc[0],
+                                 "compensation_pct": comp, "steps": acc[3]})
+                    acc[:] = [0.0, 0.0, 0.0, 0]
+        return rows
+
+    def _write_tables(self) -> None:
+        curve = pd.DataFrame(self.state.curve, columns=["episode", "frames", "reward", "compensation_pct", "steps"])
+        curve["reward_mean30"] = curve["reward"].rolling(30, min_periods=1).mean()
+        atomic_write_csv(self.out / "learning_curve.csv", curve)
+        if self.state.validation:
+            atomic_write_csv(self.out / "validation.csv", pd.DataFrame(self.state.validation))
+
+    def _evaluate_and_select(self, meta: dict) -> float:
+        table = self.evaluate()
+        self.state.validation.extend(table.to_dict("records"))
+        score = float(table.loc[table["sea_state"] == self.cfg.select_on, "compensation_pct"].mean())
+        if score > self.state.best:
+            self.state.best, self.state.best_frames = score, self.state.frames
+            export_policy(self.agent.policy(), self.out / "policy",
+                          {**meta, "frames": self.state.frames, f"validation_{self.cfg.select_on}_pct": score})
+        return score
+
+    def run(self, meta: dict, progress: bool = True) -> RunState:
+        """Train to cfg.total_frames (or until SIGINT/SIGTERM, then checkpoint and stop)."""
+        if self.cfg.select_on not in self.validation.sea_states:
+            raise ValueError(f"train.select_on = {self.cfg.select_on!r} is not an evaluated sea state: "
+                             f"{sorted(set(self.validation.sea_states))}")
+        self.checkpointer.restore()
+        remaining = self.cfg.total_frames - self.state.frames
+        if remaining <= 0:
+            return self.state
+        collector = Collector(
+            self._env(), self.agent.exploration, frames_per_batch=self.cfg.frames_per_batch,
+            total_frames=remaining, init_random_frames=max(0, self.cfg.init_random_frames - self.state.frames),
+        )
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=self.cfg.total_frames, initial=self.state.frames, unit="frame", dynamic_ncols=True)
+        owed, last_eval, t0 = 0.0, self.state.frames, time.perf_counter()
+        stop = StopOnSignal()
+        try:
+            with stop:
+                for batch in collector:
+                    self.state.frames += batch.numel()
+                    self.replay.extend(batch.reshape(-1).select(*REPLAY_KEYS))
+                    episodes = self._episodes(batch)
+                    self.state.curve.extend(episodes)
+                    losses = {}
+                    if self.state.frames >= self.cfg.init_random_frames:
+                        owed += self.cfg.utd_ratio * batch.numel()
+                        for _ in range(int(owed)):
+                            losses = self.agent.update(self.replay.sample())
+                            self.state.updates += 1
+                        owed -= int(owed)
+                    for key, value in losses.items():
+                        self.logger.log_scalar(key, value, step=self.state.frames)
+                    for row in episodes:
+                        self.logger.log_scalar("episode_reward", row["reward"], step=self.state.frames)
+                        self.logger.log_scalar("episode_compensation_pct", row["compensation_pct"],
+                                               step=self.state.frames)
+                    due = self.state.frames - last_eval >= self.cfg.eval_every
+                    if due or self.state.frames >= self.cfg.total_frames:
+                        score = self._evaluate_and_select(meta)
+                        self.logger.log_scalar(f"validation_{self.cfg.select_on}_pct", score, step=self.state.frames)
+                        last_eval = self.state.frames
+                    if bar is not None:
+                        bar.update(batch.numel())
+                        recent = self.state.curve[-1] if self.state.curve else {}
+                        bar.set_postfix(reward=f"{recent.get('reward', math.nan):.0f}",
+                                        comp=f"{recent.get('compensation_pct', math.nan):.2f}%",
+                                        best=f"{self.state.best:.2f}%", upd=self.state.updates)
+                    if self.checkpointer.save(self.state.frames) is not None:
+                        self._write_tables()
+                    if stop.requested:
+                        break
+            self.checkpointer.save(self.state.frames, force=True)
+            self._write_tables()
+        finally:
+            collector.shutdown()
+            if bar is not None:
+                bar.close()
+        self.state_elapsed_s = time.perf_counter() - t0
+        return self.state

@@ -1,0 +1,18 @@
+# DDPG as in the paper's section 4: networks (critic: paper | paper_code), Adam learning rates,
+# soft target rate tau, discount gamma, batch, replay size, Ornstein-Uhlenbeck exploration on u_p;
+# obs_scale divides the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (1 = none).
+kind: ddpg
+critic: paper
+actor_lr: 1.0e-3
+critic_lr: 2.0e-3
+tau: 0.005
+gamma: 0.998
+batch_size: 128
+buffer_size: 50000
+ou_theta: 0.15
+ou_sigma: 0.0005
+expl_sigma: 0.1
+obs_scale: [1.0, 1.0, 1.0, 1.0]
+policy_noise: 0.2
+noise_clip: 0.5
+policy_delay: 2

@@ -1,0 +1,4 @@
+# A trained policy: the `policy` folder of an ahc-train run (policy.pt2 + policy.json); it runs at
+# the control step and with the sub-steps it was trained with.
+kind: policy
+path: ???

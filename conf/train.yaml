@@ -1,0 +1,46 @@
+# ahc-train: train an agent on one sea state (train.sea_state, the paper: moderate), select the policy
+# on held-out histories of every sea state, evaluate it on fresh ones. Outputs in the run directory:
+# learning_curve.csv, validation.csv, metrics.csv (final evaluation), policy/ (policy.pt2 + policy.json),
+# checkpoints/, logs/ (CSVLogger scalars), learning_curve.rrd.
+defaults:
+  - sea_state: paper
+  - ship: kcs
+  - waves: paper
+  - winch: paper
+  - env: paper
+  - agent: ddpg
+  - noise: none
+  - disturbance: none
+  - _self_
+
+seed: 0
+threads: 2
+progress: true          # tqdm progress bar with the latest episode's reward and compensation
+resume: null            # a checkpoint (or a run's checkpoints/ folder) to continue from
+
+train:
+  sea_state: moderate   # must be one of the sea_state group's entries
+  envs: 8
+  total_frames: 450000  # the paper: 150 episodes x 3000 steps
+  frames_per_batch: 800
+  init_random_frames: 2000
+  utd_ratio: 1.0        # gradient updates per collected transition
+  pool_records: 16      # training histories (the paper: one of 300 s)
+  pool_duration: 3000.0
+  eval_every: 20000
+  checkpoint_every: 20000
+  select_on: moderate
+
+validation:             # held-out histories for policy selection (every train.eval_every frames)
+  duration: 1000.0
+  seeds: [1000]
+final:                  # fresh histories for the selected policy's report (metrics.csv)
+  duration: 10000.0
+  seeds: [2000]
+
+hydra:
+  run:
+    dir: runs/train/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: runs/train-multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}

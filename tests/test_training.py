@@ -1,0 +1,105 @@
+"""CI smoke training: DDPG and TD3 for a tiny budget, checkpoints, kill and resume, export, evaluation."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+from tensordict import TensorDict
+
+from ahc.agents import AgentConfig, DeterministicPolicy, load_policy, make_agent
+from ahc.agents.export import export_policy
+
+TINY = [
+    "train.total_frames=1600", "train.envs=2", "train.frames_per_batch=200", "train.init_random_frames=200",
+    "train.eval_every=800", "train.checkpoint_every=400", "validation.duration=60", "final.duration=100",
+    "progress=false", "threads=1", "env.episode_steps=300",
+]
+
+
+def _train(out, *overrides, wait=True):
+    cmd = [sys.executable, "-m", "ahc.apps.train", f"hydra.run.dir={out}", *TINY, *overrides]
+    if not wait:
+        return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.parametrize("agent", ["ddpg", "td3"])
+def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
+    out = tmp_path / agent
+    proc = _train(out, f"agent={agent}")
+    assert proc.returncode == 0, proc.stderr
+    curve = pd.read_csv(out / "learning_curve.csv")
+    assert len(curve) == 2 * (800 // 300)  # 2 envs x 800 steps, episodes of 300 steps
+    assert np.isfinite(curve["reward"]).all() and (curve["steps"] == 300).all()
+    assert curve["reward_mean30"].iloc[-1] == pytest.approx(curve["reward"].mean())
+    losses = pd.read_csv(next((out / "logs").rglob("loss_actor.csv")), header=None)
+    assert np.isfinite(losses[1]).all()
+    validation = pd.read_csv(out / "validation.csv")
+    assert sorted(validation["frames"].unique()) == [800, 1600]
+    metrics = pd.read_csv(out / "metrics.csv")
+    assert list(metrics["sea_state"]) == ["slight", "moderate", "rough", "very_rough"]
+    assert (metrics["controller"] == agent).all()
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert (meta["dt"], meta["n_substeps"], meta["u_max"], meta["agent"]) == (0.1, 10, 10.0, agent)
+    # the evaluation app runs the exported policy and reproduces the training app's final numbers
+    ev = subprocess.run(
+        [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+         f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+
+
+def test_a_killed_run_resumes_to_the_same_counters(tmp_path):
+    full = _train(tmp_path / "full")
+    assert full.returncode == 0, full.stderr
+    proc = _train(tmp_path / "killed", wait=False)
+    deadline = time.time() + 300
+    while not list((tmp_path / "killed" / "checkpoints").glob("checkpoint-*0800*")):
+        assert proc.poll() is None and time.time() < deadline, proc.communicate()
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    resumed = _train(tmp_path / "unused", f"resume={tmp_path / 'killed' / 'checkpoints'}")
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("full", "killed"):
+        assert (tmp_path / name / "metrics.csv").is_file() and (tmp_path / name / "policy" / "policy.pt2").is_file()
+    ends = [sorted((tmp_path / n / "checkpoints").glob("checkpoint-*"))[-1].name for n in ("full", "killed")]
+    assert ends == ["checkpoint-000000001600"] * 2
+    lines = [resumed.stdout.splitlines(), full.stdout.splitlines()]
+    counters = [next(line for line in out if line.startswith("frames")).split(";")[0] for out in lines]
+    assert counters[0] == counters[1] == "frames 1600, updates 1600, episodes 4"
+
+
+def test_exported_policy_gives_the_actors_actions(tmp_path):
+    agent = make_agent(AgentConfig(obs_scale=(0.3, 0.3, 0.5, 0.5)), 10.0, 2)
+    obs = torch.randn(64, 4)
+    expected = agent.actor(TensorDict({"observation": obs}, [64]))["action"]
+    snapshot = agent.policy()
+    assert isinstance(snapshot, DeterministicPolicy)
+    torch.testing.assert_close(snapshot(obs), expected, rtol=1e-5, atol=1e-5)
+    export_policy(snapshot, tmp_path / "policy", {"dt": 0.1, "n_substeps": 10, "u_max": 10.0})
+    loaded, meta = load_policy(tmp_path / "policy")
+    torch.testing.assert_close(loaded(obs), expected, rtol=1e-5, atol=1e-5)
+    assert loaded(obs[:1]).shape == (1, 1)  # any batch size
+    exported = torch.export.load(tmp_path / "policy" / "policy.pt2").module()  # without ahc's loader
+    torch.testing.assert_close(exported(obs), expected, rtol=1e-5, atol=1e-5)
+    with pytest.raises(FileNotFoundError, match="controller.path: no policy.pt2"):
+        load_policy(tmp_path)
+
+
+def test_agent_config_refuses_bad_values_by_name():
+    with pytest.raises(ValueError, match=r"agent.kind must be one of \['ddpg', 'td3'\]"):
+        AgentConfig(kind="ppo")
+    with pytest.raises(ValueError, match="agent.gamma"):
+        AgentConfig(gamma=1.5)
+    with pytest.raises(ValueError, match="agent.obs_scale must be 4 finite numbers > 0"):
+        make_agent(AgentConfig(obs_scale=(1.0, 0.0, 1.0, 1.0)), 10.0, 1)
