@@ -29,7 +29,7 @@ def _train(out, *overrides, wait=True):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
 
 
-@pytest.mark.parametrize("agent", ["ddpg", "td3"])
+@pytest.mark.parametrize("agent", ["ddpg", "td3", "sac"])
 def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
     out = tmp_path / agent
     proc = _train(out, f"agent={agent}")
@@ -97,7 +97,7 @@ def test_exported_policy_gives_the_actors_actions(tmp_path):
 
 
 def test_agent_config_refuses_bad_values_by_name():
-    with pytest.raises(ValueError, match=r"agent.kind must be one of \['ddpg', 'td3'\]"):
+    with pytest.raises(ValueError, match=r"agent.kind must be one of \[.ddpg., .td3., .sac.\]"):
         AgentConfig(kind="ppo")
     with pytest.raises(ValueError, match="agent.gamma"):
         AgentConfig(gamma=1.5)

@@ -5,16 +5,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-AGENTS = ("ddpg", "td3")
+AGENTS = ("ddpg", "td3", "sac")
 
 
 @dataclass(frozen=True)
 class AgentConfig:
-    """kind: ddpg | td3; critic: paper | paper_code (networks.CRITICS); actor_lr, critic_lr (Adam);
+    """kind: ddpg | td3 | sac; critic: paper | paper_code (networks.CRITICS); actor_lr, critic_lr (Adam);
     tau: soft target update rate; gamma: discount; batch_size; buffer_size (replay, transitions);
     ou_theta, ou_sigma: Ornstein-Uhlenbeck exploration noise on u_p (DDPG; TD3 uses Gaussian
     noise of std ``expl_sigma``); obs_scale: divide the observation by these 4 numbers (1 = none);
-    policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates."""
+    policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
+    alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
 
     kind: str = "ddpg"
     critic: str = "paper"
@@ -31,13 +32,15 @@ class AgentConfig:
     policy_noise: float = 0.2
     noise_clip: float = 0.5
     policy_delay: int = 2
+    alpha_init: float = 1.0
+    alpha_lr: float = 3e-4
 
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
         for key in ("actor_lr", "critic_lr", "tau", "gamma", "ou_theta", "ou_sigma", "expl_sigma",
-                    "policy_noise", "noise_clip"):
+                    "policy_noise", "noise_clip", "alpha_init", "alpha_lr"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"agent.{key} must be a finite number >= 0, got {v!r}")

@@ -11,9 +11,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import torch
-from tensordict.nn import TensorDictModule, TensorDictSequential
+from tensordict.nn import InteractionType, TensorDictModule, TensorDictSequential
+from tensordict.nn.distributions import NormalParamExtractor
 from torch import nn
-from torchrl.modules import MLP, TanhModule, ValueOperator
+from torchrl.data import Bounded
+from torchrl.modules import MLP, ProbabilisticActor, TanhModule, TanhNormal, ValueOperator
 
 #: critic variant -> (state branch, action branch, joint layers)
 CRITICS = {
@@ -70,6 +72,22 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
     )
 
 
+def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256)):
+    """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
+    on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
+    net = nn.Sequential(
+        ObservationScale(obs_scale),
+        MLP(in_features=4, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU),
+        NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
+    )
+    return ProbabilisticActor(
+        TensorDictModule(net, in_keys=["observation"], out_keys=["loc", "scale"]),
+        in_keys=["loc", "scale"], spec=Bounded(-u_max, u_max, shape=(1,)), distribution_class=TanhNormal,
+        distribution_kwargs={"low": -u_max, "high": u_max, "tanh_loc": False},
+        default_interaction_type=InteractionType.RANDOM, return_log_prob=False,
+    )
+
+
 def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4) -> ValueOperator:
     return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max), in_keys=["observation", "action"])
 
@@ -95,7 +113,9 @@ class DeterministicPolicy(nn.Module):
     def from_actor(cls, actor: TensorDictSequential, u_max: float) -> "DeterministicPolicy":
         net = actor[0].module
         linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
-        return cls(net[0].scale, [m.weight for m in linears], [m.bias for m in linears], u_max)
+        weights, biases = [m.weight for m in linears], [m.bias for m in linears]
+        weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
+        return cls(net[0].scale, weights, biases, u_max)
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
         buffers, h = self._buffers, observation / self.scale

@@ -1,4 +1,5 @@
-"""DDPG (Algorithm 1 of the paper) and TD3 from TorchRL's losses: networks, targets, exploration, optimisers."""
+"""DDPG (Algorithm 1 of the paper), TD3 and SAC from TorchRL's losses: networks, targets, exploration,
+optimisers."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ import torch
 from tensordict.nn import TensorDictSequential
 from torchrl.data import Bounded
 from torchrl.modules import AdditiveGaussianModule, OrnsteinUhlenbeckProcessModule
-from torchrl.objectives import DDPGLoss, SoftUpdate, TD3Loss
+from torchrl.objectives import DDPGLoss, SACLoss, SoftUpdate, TD3Loss
 
 from ahc.agents.config import AgentConfig
-from ahc.agents.networks import DeterministicPolicy, make_actor, make_critic
+from ahc.agents.networks import DeterministicPolicy, make_actor, make_critic, make_sac_actor
 
 
 @dataclass
@@ -27,6 +28,7 @@ class Agent:
     actor_optim: torch.optim.Optimizer
     critic_optim: torch.optim.Optimizer
     u_max: float
+    alpha_optim: torch.optim.Optimizer | None = None
 
     updates: int = 0
 
@@ -36,11 +38,17 @@ class Agent:
         critic parameters, so both losses backpropagate together before either optimiser steps."""
         losses = self.loss(batch)
         critic_loss = losses["loss_value"] if self.config.kind == "ddpg" else losses["loss_qvalue"]
-        actor_step = self.config.kind == "ddpg" or self.updates % self.config.policy_delay == 0
-        self.critic_optim.zero_grad(set_to_none=True)
-        self.actor_optim.zero_grad(set_to_none=True)
-        (critic_loss + losses["loss_actor"] if actor_step else critic_loss).backward()
+        actor_step = self.config.kind != "td3" or self.updates % self.config.policy_delay == 0
+        optims = [self.critic_optim, self.actor_optim] + ([self.alpha_optim] if self.alpha_optim else [])
+        for optim in optims:
+            optim.zero_grad(set_to_none=True)
+        total = critic_loss + losses["loss_actor"] if actor_step else critic_loss
+        if self.alpha_optim is not None:
+            total = total + losses["loss_alpha"]
+        total.backward()
         self.critic_optim.step()
+        if self.alpha_optim is not None:
+            self.alpha_optim.step()
         if actor_step:
             self.actor_optim.step()
             self.target_updater.step()
@@ -54,9 +62,14 @@ class Agent:
 
 def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu") -> Agent:
     spec = Bounded(-u_max, u_max, shape=(1,))
-    actor = make_actor(u_max, cfg.obs_scale)
+    actor = make_sac_actor(u_max, cfg.obs_scale) if cfg.kind == "sac" else make_actor(u_max, cfg.obs_scale)
     critic = make_critic(cfg.critic, u_max, cfg.obs_scale)
-    if cfg.kind == "ddpg":
+    alpha_optim = None
+    if cfg.kind == "sac":  # the actor samples its own exploration
+        loss = SACLoss(actor, critic, num_qvalue_nets=2, delay_actor=False, delay_qvalue=True,
+                       alpha_init=cfg.alpha_init, action_spec=spec)
+        alpha_optim = torch.optim.Adam([loss.log_alpha], lr=cfg.alpha_lr)
+    elif cfg.kind == "ddpg":
         noise = OrnsteinUhlenbeckProcessModule(
             spec=spec, theta=cfg.ou_theta, sigma=cfg.ou_sigma, eps_init=1.0, eps_end=1.0, dt=1.0, safe=True,
         )
@@ -68,11 +81,11 @@ def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "c
             noise_clip=cfg.noise_clip * u_max, delay_actor=True, delay_qvalue=True,
         )
     loss.make_value_estimator(gamma=cfg.gamma)
-    exploration = TensorDictSequential(actor, noise)
+    exploration = actor if cfg.kind == "sac" else TensorDictSequential(actor, noise)
     critic_params = loss.value_network_params if cfg.kind == "ddpg" else loss.qvalue_network_params
     return Agent(
         cfg, actor, exploration, loss, SoftUpdate(loss, tau=cfg.tau),
         torch.optim.Adam(list(loss.actor_network_params.flatten_keys().values()), lr=cfg.actor_lr),
         torch.optim.Adam(list(critic_params.flatten_keys().values()), lr=cfg.critic_lr),
-        float(u_max),
+        float(u_max), alpha_optim,
     )

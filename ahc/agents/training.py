@@ -112,10 +112,12 @@ class Trainer:
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
         )
         self.logger = CSVLogger(exp_name="logs", log_dir=str(self.out))
+        optional = {"alpha_optim": agent.alpha_optim} if agent.alpha_optim is not None else {
+            "exploration": agent.exploration[1]}  # the OU / Gaussian noise module
         self.checkpoint = Checkpoint(
             loss=agent.loss, actor_optim=agent.actor_optim, critic_optim=agent.critic_optim,
-            target_updater=agent.target_updater, exploration=agent.exploration[1], replay_buffer=self.replay,
-            run_state=self.state, rng=GlobalRNGState(), config=run_config or {},
+            target_updater=agent.target_updater, replay_buffer=self.replay, run_state=self.state,
+            rng=GlobalRNGState(), config=run_config or {}, **optional,
         )
         self.checkpointer = RunCheckpointer(
             self.checkpoint, directory=self.out / "checkpoints", interval=cfg.checkpoint_every, keep_last=2,

@@ -16,3 +16,5 @@ obs_scale: [1.0, 1.0, 1.0, 1.0]
 policy_noise: 0.2
 noise_clip: 0.5
 policy_delay: 2
+alpha_init: 1.0
+alpha_lr: 3.0e-4
