@@ -72,6 +72,15 @@ def test_a_recorded_history_is_evaluated_like_a_synthetic_one(tmp_path):
     assert row["compensation_pct"] > 95
 
 
+def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
+    proc, out = _run(tmp_path, "controller=ddpg", "sea_state=moderate", "traces=false")
+    assert proc.returncode == 0, proc.stderr
+    row = pd.read_csv(out / "metrics.csv").iloc[0]
+    assert (row["controller"], row["control_dt_s"]) == ("ddpg", 0.1)
+    # its own training run measured 96.8 % over 10000 s (ahc/data/policies/ddpg/metrics.csv)
+    assert row["compensation_pct"] > 90
+
+
 @pytest.mark.parametrize(
     "override,message",
     [
@@ -81,6 +90,8 @@ def test_a_recorded_history_is_evaluated_like_a_synthetic_one(tmp_path):
         ("scenario=offset_tracking scenario.reference.ramp=0", "scenario.reference.ramp must be a finite number > 0"),
         ("seeds=[]", "seeds must be a non-empty list"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
+        ("controller=policy controller.path=builtin:nope", "unknown builtin policy 'nope'; available: ['ddpg']"),
+        ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
     ],
 )
 def test_bad_input_is_refused_with_the_key_named_and_no_metrics_written(tmp_path, override, message):

@@ -29,6 +29,9 @@ def test_wheel_contains_configs_and_data(wheel):
     for path in REPO.joinpath("conf").rglob("*.yaml"):
         assert f"ahc/conf/{path.relative_to(REPO / 'conf').as_posix()}" in names
     assert "ahc/data/kcs_rao.csv" in names
+    for path in REPO.joinpath("ahc", "data", "policies").rglob("*"):
+        if path.is_file():
+            assert path.relative_to(REPO).as_posix() in names
 
 
 def test_every_package_is_listed(wheel):
@@ -41,16 +44,17 @@ def test_installed_wheel_runs_the_app_outside_the_repo(wheel, tmp_path):
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(wheel)],
                    check=True, capture_output=True, timeout=300)
-    for app, args, result in (
+    for i, (app, args, result) in enumerate((
         ("simulate", "'sea_state=slight', 'waves.duration=100'", "heave_stats.csv"),
         ("evaluate", "'sea_state=slight', 'waves.duration=100', 'controller=lqi', 'scenario=noise_low'", "metrics.csv"),
-    ):
+        ("evaluate", "'sea_state=slight', 'waves.duration=100', 'controller=ddpg'", "metrics.csv"),
+    )):
         code = (
             f"import ahc.apps.{app} as s, pathlib; assert 'site' in pathlib.Path(s.__file__).parts, s.__file__;"
-            f"import sys; sys.argv = ['ahc-{app}', {args}, 'hydra.run.dir={app}'];"
+            f"import sys; sys.argv = ['ahc-{app}', {args}, 'hydra.run.dir=run{i}'];"
             "s.main()"
         )
         proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300,
                               env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"})
         assert proc.returncode == 0, proc.stderr
-        assert (tmp_path / app / result).is_file()
+        assert (tmp_path / f"run{i}" / result).is_file()

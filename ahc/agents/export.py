@@ -18,6 +18,25 @@ import torch
 from ahc.runinfo import atomic_path, atomic_write_bytes
 
 PROGRAM, META = "policy.pt2", "policy.json"
+#: ``controller.path`` prefix of the policies shipped in the package (ahc/data/policies/<name>).
+BUILTIN = "builtin:"
+
+
+def builtin_policies() -> list[str]:
+    """Names of the shipped policies (``controller.path=builtin:<name>``)."""
+    root = Path(__file__).resolve().parents[1] / "data" / "policies"
+    return sorted(p.name for p in root.iterdir() if (p / PROGRAM).is_file()) if root.is_dir() else []
+
+
+def resolve_policy_path(path: str | Path) -> Path:
+    """A policy folder from ``controller.path``: ``builtin:<name>`` or a path."""
+    path = str(path)
+    if not path.startswith(BUILTIN):
+        return Path(path)
+    name = path[len(BUILTIN):]
+    if name not in builtin_policies():
+        raise ValueError(f"controller.path: unknown builtin policy {name!r}; available: {builtin_policies()}")
+    return Path(__file__).resolve().parents[1] / "data" / "policies" / name
 
 
 def export_policy(policy: torch.nn.Module, folder: str | Path, meta: dict) -> Path:
@@ -34,7 +53,7 @@ def export_policy(policy: torch.nn.Module, folder: str | Path, meta: dict) -> Pa
 
 def load_policy(folder: str | Path) -> tuple[torch.nn.Module, dict]:
     """(policy module, metadata) from a folder written by `export_policy`; clear errors if absent."""
-    folder = Path(folder)
+    folder = resolve_policy_path(folder)
     for name in (PROGRAM, META):
         if not (folder / name).is_file():
             raise FileNotFoundError(

@@ -14,7 +14,6 @@ to the same frame and update counts. The env itself is re-seeded on resume (a ne
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -187,6 +186,7 @@ class Trainer:
             raise ValueError(f"train.select_on = {self.cfg.select_on!r} is not an evaluated sea state: "
                              f"{sorted(set(self.validation.sea_states))}")
         self.checkpointer.restore()
+        self.agent.updates = self.state.updates  # TD3's delayed actor updates keep their phase
         remaining = self.cfg.total_frames - self.state.frames
         if remaining <= 0:
             return self.state
@@ -199,7 +199,7 @@ class Trainer:
             from tqdm import tqdm
 
             bar = tqdm(total=self.cfg.total_frames, initial=self.state.frames, unit="frame", dynamic_ncols=True)
-        owed, last_eval, t0 = 0.0, self.state.frames, time.perf_counter()
+        owed, last_eval = 0.0, self.state.frames
         stop = StopOnSignal()
         try:
             with stop:
@@ -242,5 +242,4 @@ class Trainer:
             collector.shutdown()
             if bar is not None:
                 bar.close()
-        self.state_elapsed_s = time.perf_counter() - t0
         return self.state

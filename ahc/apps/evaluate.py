@@ -25,7 +25,7 @@ from ahc.config import (
     build_controller, build_disturbance, build_heave_model, build_noise, build_scenario, build_sea_states,
     build_winch, to_dict,
 )
-from ahc.agents.export import load_policy
+from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
     Exogenous, Rollout, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law, signals,
     synthetic_heave, trace_dict,
@@ -58,7 +58,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
     unknown = sorted(set(values) - {"kind", "path"})
     if unknown:
         raise ValueError(f"unknown key(s) {unknown} in 'controller'; allowed for kind policy: ['kind', 'path']")
-    policy, meta = load_policy(to_absolute_path(str(values.get("path"))))
+    path = str(values.get("path"))
+    policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
     return Runner(str(meta.get("agent", "policy")), float(meta["dt"]), u_max,
                   lambda exo: run_actor(policy, exo, winch, steps, u_max))
