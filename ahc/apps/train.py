@@ -43,8 +43,9 @@ def build_agent_config(node) -> AgentConfig:
     return build(AgentConfig, node, "agent")
 
 
-def train(cfg: DictConfig, out: Path, resume_path: Path | None = None) -> dict:
-    """Train, select and evaluate; returns {state, metrics}."""
+def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
+    """Train, select and evaluate; returns {state, metrics}. choices: Hydra's group choices (noise,
+    disturbance) for the metrics table."""
     torch.set_num_threads(int(cfg.threads))
     torch.manual_seed(int(cfg.seed))
     np.random.seed(int(cfg.seed))
@@ -82,7 +83,10 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None) -> dict:
     exo = held_out(cfg.final, "final")
     rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max)
     table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max)
-    table.insert(4, "frames", state.best_frames)
+    choices = choices or {}
+    table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
+    table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
+    table.insert(6, "frames", state.best_frames)
     atomic_write_csv(out / "metrics.csv", table)
     return {"state": state, "metrics": table}
 
@@ -96,7 +100,7 @@ def main(cfg: DictConfig) -> None:
         cfg = resume_config(cfg, resume_path)
         out = resume_path.parent.parent  # the resumed run's directory: checkpoints/<checkpoint>
     write_run_record(out, cfg, int(cfg.seed))
-    result = train(cfg, out, resume_path)
+    result = train(cfg, out, resume_path, dict(HydraConfig.get().runtime.choices))
     state = result["state"]
     print(f"frames {state.frames}, updates {state.updates}, episodes {state.episodes}; best validation "
           f"{cfg.train.select_on} {state.best:.2f} % at {state.best_frames} frames")
