@@ -172,8 +172,8 @@ def test_a_reference_shifts_the_observation_and_the_reward():
     np.testing.assert_allclose(nxt["reference"][0].double().numpy(), np.stack([r, rdot], -1), atol=1e-6)
     state, obs = nxt["winch_state"], nxt["observation"]
     np.testing.assert_allclose((state[..., 3] - obs[..., 0])[0].numpy(), r, atol=1e-6)  # z_w - r observed
-    e = np.abs(obs[..., 0] + obs[..., 2]).numpy()  # |z_w + z_winch - r|
-    edot = np.abs(obs[..., 1] + obs[..., 3]).numpy()
+    e = (obs[..., 0] + obs[..., 2]).abs().numpy()  # |z_w + z_winch - r|
+    edot = (obs[..., 1] + obs[..., 3]).abs().numpy()
     expected = np.where(e <= 0.05, 1 - 20 * e - edot, -10 * e - 2 * edot)
     np.testing.assert_allclose(nxt["reward"][..., 0].numpy(), expected, rtol=1e-5, atol=1e-5)
     assert (td["reference"][:, 0] == 0).all()  # before the offset starts
