@@ -64,10 +64,10 @@ agent:
   ou_sigma: 0.0005
   expl_sigma: 0.1
   obs_scale:
-  - 0.3
-  - 0.3
-  - 0.3
-  - 0.3
+  - 0.05
+  - 0.05
+  - 0.05
+  - 0.05
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
