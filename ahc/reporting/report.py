@@ -1,0 +1,74 @@
+"""``ahc-report``: gather a sweep's runs into results.csv/.parquet, Table 3 beside the paper's, figures
+and a markdown page (``<out>/report.md``)."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pandas as pd
+
+from ahc.evaluation.traces import read_traces
+from ahc.reporting import figures
+from ahc.reporting.tables import format_table3, gather, table3
+from ahc.runinfo import atomic_write_bytes, atomic_write_csv
+
+
+def _markdown(table: pd.DataFrame) -> str:
+    """A pipe table of a DataFrame (index as the first column)."""
+    head = [table.index.name or "", *map(str, table.columns)]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for index, row in table.iterrows():
+        lines.append("| " + " | ".join([str(index), *map(str, row.to_numpy())]) + " |")
+    return "\n".join(lines)
+
+
+def _psd_tables(root: Path) -> pd.DataFrame | None:
+    paths = sorted(p for p in root.rglob("psd.csv") if ".report" not in p.parts)
+    return pd.concat([pd.read_csv(p) for p in paths], ignore_index=True) if paths else None
+
+
+def build_report(root: str | Path, out: str | Path | None = None) -> Path:
+    """Write the report of the runs under ``root`` into ``out`` (default ``root/report``)."""
+    root = Path(root)
+    out = Path(out) if out is not None else root / "report"
+    results = gather(root)
+    atomic_write_csv(out / "results.csv", results)
+    buffer = io.BytesIO()
+    results.to_parquet(buffer, index=False)
+    atomic_write_bytes(out / "results.parquet", buffer.getvalue())
+    md = [f"# ahc report: `{root}`", "", f"{len(results)} rows from {results['run'].nunique()} runs "
+          "(`results.csv`, `results.parquet`). Heave compensation %: mean +- std over seeds (n).", ""]
+    psd = _psd_tables(root)
+    for scenario in [s for s in ("compensation", "offset_tracking", "disturbance_rejection", "noise_low",
+                                 "noise_high") if s in set(results["scenario"])]:
+        stats = table3(results, scenario)
+        cells = format_table3(stats, with_paper=scenario == "compensation")
+        atomic_write_csv(out / f"table_{scenario}.csv", cells.reset_index())
+        md += [f"## {scenario}", "", _markdown(cells), ""]
+        bars = figures.compensation_bars(stats, out / "figures" / f"compensation_{scenario}.png", scenario)
+        md += [f"![compensation, {scenario}](figures/{bars.name})", ""]
+        if psd is not None and scenario in set(psd["scenario"]):
+            fig = figures.psd_figure(psd[psd["scenario"] == scenario], out / "figures" / f"psd_{scenario}.png",
+                                     f"PSD of the compensated motion, {scenario}")
+            md += [f"![PSD, {scenario}](figures/{fig.name})", ""]
+        if "tracking_rms_m" in results and scenario == "offset_tracking":
+            rows = results[results["scenario"] == scenario]
+            tracking = rows.groupby(["controller", "sea_state"])["tracking_rms_m"].mean().unstack() * 1000
+            md += ["Offset tracking, RMS of c - r over the offset window [mm]:", "",
+                   _markdown(tracking.round(1)), ""]
+    traces = sorted(p for p in root.rglob("traces.rrd") if ".report" not in p.parts)
+    for path in traces[:4]:
+        runs = read_traces(path)
+        name = path.parent.relative_to(root).as_posix().replace("/", "_") or "run"
+        fig = figures.trace_figure(runs, out / "figures" / f"traces_{name}.png", f"{path.parent.name}: first 200 s")
+        md += [f"![traces {name}](figures/{fig.name})", ""]
+    curves = {p.parent.relative_to(root).as_posix() or ".": pd.read_csv(p)
+              for p in sorted(root.rglob("learning_curve.csv")) if ".report" not in p.parts}
+    curves = {k: v for k, v in curves.items() if len(v)}
+    if curves:
+        fig = figures.learning_figure(curves, out / "figures" / "learning_curves.png")
+        md += ["## Learning curves", "", f"![learning curves](figures/{fig.name})", ""]
+    path = out / "report.md"
+    atomic_write_bytes(path, "\n".join(md).encode())
+    return path

@@ -1,0 +1,58 @@
+"""Gather the runs of a sweep into one tidy table and pivot it into the paper's Table 3."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+SEAS = ("slight", "moderate", "rough", "very_rough")
+#: The paper's Table 3 [%]: heave compensation of its RL (DDPG) and PD controllers.
+PAPER_TABLE3 = pd.DataFrame(
+    {"slight": [96.9, 86.6], "moderate": [99.3, 89.8], "rough": [98.1, 92.1], "very_rough": [95.53, 83.26]},
+    index=pd.Index(["ddpg", "pd"], name="controller"),
+)
+
+
+def gather(root: str | Path) -> pd.DataFrame:
+    """Every ``metrics.csv`` under ``root`` (a run or a sweep directory) as one table, with the
+    column ``run`` (the run directory relative to root). Raises if there is none."""
+    root = Path(root)
+    if not root.is_dir():
+        raise FileNotFoundError(f"ahc-report: no directory {root}")
+    paths = sorted(p for p in root.rglob("metrics.csv") if "checkpoints" not in p.parts and ".report" not in p.parts)
+    if not paths:
+        raise FileNotFoundError(f"ahc-report: no metrics.csv under {root}")
+    tables = []
+    for path in paths:
+        table = pd.read_csv(path)
+        table.insert(0, "run", path.parent.relative_to(root).as_posix() or ".")
+        tables.append(table)
+    return pd.concat(tables, ignore_index=True)
+
+
+def table3(results: pd.DataFrame, scenario: str = "compensation") -> pd.DataFrame:
+    """Compensation % per controller (rows) and sea state (columns) in ``scenario``: mean, std over
+    seeds and runs, and n."""
+    rows = results[results["scenario"] == scenario]
+    stats = rows.groupby(["controller", "sea_state"])["compensation_pct"].agg(["mean", "std", "count"])
+    out = stats.unstack("sea_state")
+    seas = [s for s in SEAS if s in out["mean"].columns] + [s for s in out["mean"].columns if s not in SEAS]
+    return out.reindex(columns=seas, level=1)
+
+
+def format_table3(stats: pd.DataFrame, with_paper: bool = True) -> pd.DataFrame:
+    """'mean +- std (n)' cells; with_paper: rows with the paper's Table 3 value and our difference
+    for the paper's controllers (pd, ddpg)."""
+    mean, std, n = stats["mean"], stats["std"], stats["count"]
+    cells = mean.map("{:.2f}".format) + np.where(n > 1, " +- " + std.map("{:.2f}".format), "") + " (" + n.astype(
+        "Int64").astype(str) + ")"
+    out = cells.where(mean.notna(), "")
+    for controller in list(out.index) if with_paper else []:
+        if controller in PAPER_TABLE3.index:
+            paper = PAPER_TABLE3.loc[controller].reindex(out.columns)
+            out.loc[f"{controller}: paper"] = paper.map(lambda v: "" if pd.isna(v) else f"{v:.2f}")
+            diff = mean.loc[controller] - paper
+            out.loc[f"{controller}: ours - paper"] = diff.map(lambda v: "" if pd.isna(v) else f"{v:+.2f}")
+    return out
