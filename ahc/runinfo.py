@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import platform
@@ -69,9 +70,33 @@ def git_commit() -> str | None:
         return None
 
 
+#: Keys that steer how a run is done, not what it computes: left out of `config_hash`.
+RUN_CONTROL_KEYS = ("skip_existing",)
+
+
+def config_hash(cfg: DictConfig) -> str:
+    """sha256 of the resolved config's YAML without `RUN_CONTROL_KEYS`: equal hashes, equal runs."""
+    values = OmegaConf.to_container(cfg, resolve=True)
+    for key in RUN_CONTROL_KEYS:
+        values.pop(key, None)
+    return hashlib.sha256(OmegaConf.to_yaml(OmegaConf.create(values)).encode()).hexdigest()
+
+
+def completed_run(out_dir: Path, cfg: DictConfig, result: str) -> bool:
+    """Whether out_dir already holds ``result`` (written last, atomically) from a run of this very
+    config (run.json's config_sha256): a re-run sweep can then skip the job."""
+    out_dir = Path(out_dir)
+    try:
+        record = json.loads((out_dir / "run.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return (out_dir / result).is_file() and record.get("config_sha256") == config_hash(cfg)
+
+
 def write_run_record(out_dir: Path, cfg: DictConfig, seed: int) -> None:
-    """config.yaml (resolved) and run.json (seed, versions, commit, command line) in out_dir."""
+    """config.yaml (resolved) and run.json (seed, config hash, versions, commit, command line) in out_dir."""
     out_dir = Path(out_dir)
     atomic_write_bytes(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True).encode())
-    record = {"seed": seed, "versions": package_versions(), "git_commit": git_commit(), "argv": sys.argv}
+    record = {"seed": seed, "config_sha256": config_hash(cfg), "versions": package_versions(),
+              "git_commit": git_commit(), "argv": sys.argv}
     atomic_write_bytes(out_dir / "run.json", json.dumps(record, indent=2).encode())

@@ -17,6 +17,7 @@ seeds: [0]          # one realisation of sea, noise and disturbance per seed and
 n_substeps: 1       # winch sub-steps per control step
 traces: true        # write traces.rrd (Rerun)
 threads: 2          # torch.set_num_threads
+skip_existing: false  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)
 
 hydra:
   run:

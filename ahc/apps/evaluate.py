@@ -33,7 +33,7 @@ from ahc.evaluation.harness import (
 from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
 from ahc.ocean.recorded import load_heave_csv
-from ahc.runinfo import atomic_write_csv, write_run_record
+from ahc.runinfo import atomic_write_csv, completed_run, write_run_record
 
 HEAVE_SOURCES = ("synthetic", "file")
 
@@ -116,6 +116,9 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
 def main(cfg: DictConfig) -> None:
     hc = HydraConfig.get()
     out = Path(hc.runtime.output_dir)
+    if cfg.skip_existing and completed_run(out, cfg, "metrics.csv"):
+        print(f"skipped: {out / 'metrics.csv'} exists from the same config")
+        return
     write_run_record(out, cfg, _seeds(cfg)[0])
     result = evaluate(cfg, dict(hc.runtime.choices))
     # Traces and PSDs first, metrics.csv last: a run with metrics.csv is complete.
