@@ -28,7 +28,7 @@ def test_report_gathers_the_runs_and_compares_with_table_3(sweep):
     assert proc.returncode == 0, proc.stderr
     out = sweep / "report"
     results = pd.read_csv(out / "results.csv", dtype={"run": str})
-    assert len(results) == 4 and set(results["run"]) == {"0", "1"}
+    assert len(results) == 4 and set(results["run"]) == {"0", "1"} and set(results["source"]) == {"evaluation"}
     pd.testing.assert_frame_equal(results, pd.read_parquet(out / "results.parquet"), check_dtype=False)
     table = pd.read_csv(out / "table_compensation.csv").set_index("controller")
     pd_rows = results[results["controller"] == "pd"]["compensation_pct"]

@@ -24,7 +24,7 @@ def _markdown(table: pd.DataFrame) -> str:
 
 
 def _psd_tables(root: Path) -> pd.DataFrame | None:
-    paths = sorted(p for p in root.rglob("psd.csv") if ".report" not in p.parts)
+    paths = sorted(root.rglob("psd.csv"))
     return pd.concat([pd.read_csv(p) for p in paths], ignore_index=True) if paths else None
 
 
@@ -57,14 +57,14 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
             tracking = rows.groupby(["controller", "sea_state"])["tracking_rms_m"].mean().unstack() * 1000
             md += ["Offset tracking, RMS of c - r over the offset window [mm]:", "",
                    _markdown(tracking.round(1)), ""]
-    traces = sorted(p for p in root.rglob("traces.rrd") if ".report" not in p.parts)
+    traces = sorted(root.rglob("traces.rrd"))
     for path in traces[:4]:
         runs = read_traces(path)
         name = path.parent.relative_to(root).as_posix().replace("/", "_") or "run"
         fig = figures.trace_figure(runs, out / "figures" / f"traces_{name}.png", f"{path.parent.name}: first 200 s")
         md += [f"![traces {name}](figures/{fig.name})", ""]
     curves = {p.parent.relative_to(root).as_posix() or ".": pd.read_csv(p)
-              for p in sorted(root.rglob("learning_curve.csv")) if ".report" not in p.parts}
+              for p in sorted(root.rglob("learning_curve.csv"))}
     curves = {k: v for k, v in curves.items() if len(v)}
     if curves:
         fig = figures.learning_figure(curves, out / "figures" / "learning_curves.png")

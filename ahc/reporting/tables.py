@@ -17,25 +17,31 @@ PAPER_TABLE3 = pd.DataFrame(
 
 def gather(root: str | Path) -> pd.DataFrame:
     """Every ``metrics.csv`` under ``root`` (a run or a sweep directory) as one table, with the
-    column ``run`` (the run directory relative to root). Raises if there is none."""
+    columns ``run`` (the run directory relative to root) and ``source`` (``training``: the final
+    evaluation of an ahc-train run, beside its learning_curve.csv; else ``evaluation``). Raises if
+    there is none."""
     root = Path(root)
     if not root.is_dir():
         raise FileNotFoundError(f"ahc-report: no directory {root}")
-    paths = sorted(p for p in root.rglob("metrics.csv") if "checkpoints" not in p.parts and ".report" not in p.parts)
+    paths = sorted(p for p in root.rglob("metrics.csv") if "checkpoints" not in p.parts)
     if not paths:
         raise FileNotFoundError(f"ahc-report: no metrics.csv under {root}")
     tables = []
     for path in paths:
         table = pd.read_csv(path)
         table.insert(0, "run", path.parent.relative_to(root).as_posix() or ".")
+        table.insert(1, "source", "training" if (path.parent / "learning_curve.csv").is_file() else "evaluation")
         tables.append(table)
     return pd.concat(tables, ignore_index=True)
 
 
 def table3(results: pd.DataFrame, scenario: str = "compensation") -> pd.DataFrame:
     """Compensation % per controller (rows) and sea state (columns) in ``scenario``: mean, std over
-    seeds and runs, and n."""
+    seeds and runs, and n; from the evaluation runs when there are any (a training run's own final
+    evaluation uses other histories)."""
     rows = results[results["scenario"] == scenario]
+    if (rows["source"] == "evaluation").any():
+        rows = rows[rows["source"] == "evaluation"]
     stats = rows.groupby(["controller", "sea_state"])["compensation_pct"].agg(["mean", "std", "count"])
     out = stats.unstack("sea_state")
     seas = [s for s in SEAS if s in out["mean"].columns] + [s for s in out["mean"].columns if s not in SEAS]
