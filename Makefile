@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/ahc-evaluate -m controller=pd,feedforward,lqi,sliding_mode,ddpg
+	$(VENV)/bin/ahc-reproduce
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check ahc tests bench scripts --select E,F,W

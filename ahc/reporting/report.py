@@ -10,7 +10,7 @@ import pandas as pd
 
 from ahc.evaluation.traces import read_traces
 from ahc.reporting import figures
-from ahc.reporting.tables import format_table3, gather, table3
+from ahc.reporting.tables import SEAS, format_table3, gather, table3
 from ahc.runinfo import atomic_write_bytes, atomic_write_csv
 
 
@@ -55,6 +55,7 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
         if "tracking_rms_m" in results and scenario == "offset_tracking":
             rows = results[results["scenario"] == scenario]
             tracking = rows.groupby(["controller", "sea_state"])["tracking_rms_m"].mean().unstack() * 1000
+            tracking = tracking[[s for s in SEAS if s in tracking.columns]]
             md += ["Offset tracking, RMS of c - r over the offset window [mm]:", "",
                    _markdown(tracking.round(1)), ""]
     traces = sorted(root.rglob("traces.rrd"))
