@@ -1,4 +1,4 @@
-"""Off-policy training of DDPG/TD3 on the batched env: collection, replay, updates, held-out
+"""Off-policy training of DDPG, TD3 and SAC on the batched env: collection, replay, updates, held-out
 evaluation, checkpoints and resume.
 
 Per collector batch (``frames_per_batch`` transitions from ``envs`` winches stepped together, each
