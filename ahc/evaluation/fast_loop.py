@@ -1,8 +1,9 @@
 """Compiled closed loop of the winch and a `LinearLaw` controller (numba), for long batched evaluations.
 
 The same plant as `WinchStepper` (exact ZOH sub-steps, swash clamp per sub-step) and the same law as
-`LinearLaw.step`, in float64 and one pass over time: 4 sea states x 10000 s at 100 Hz take about a
-second (a torch loop spends ~20 us of dispatch per op per step, see docs/benchmarks.md).
+`LinearLaw.step`, in float64 and one pass over time: 4 sea states x 10000 s at 100 Hz take 0.17 s
+(23 M steps/s; a torch loop of the same law pays tens of microseconds of op dispatch per step,
+docs/benchmarks.md).
 """
 
 from __future__ import annotations

@@ -6,6 +6,9 @@ policy at 10 Hz face the same sea, noise and disturbance. Metrics, PSDs and trac
 the record grid (every `stride`-th sample), as the paper's Table 3 on its 0.1 s samples.
 Time alignment: the compensated motion at t_k is z_w(t_k) + z_winch(t_k) with z_w the true winch
 state at t_k; the control u_k applied over [t_k, t_k+1) is computed from measurements at t_k.
+Executors, equal to each other on the same signals (tested): `run_law` (a `LinearLaw`, compiled),
+`run_actor` (a plain module obs -> u_p, e.g. a trained actor) and `run_policy` (any TorchRL policy,
+through the env itself).
 """
 
 from __future__ import annotations
