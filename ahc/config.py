@@ -29,7 +29,8 @@ def to_dict(node: Any) -> dict:
     return dict(node)
 
 
-def _refuse_unknown(values: Mapping, allowed, key: str) -> None:
+def refuse_unknown(values: Mapping, allowed, key: str) -> None:
+    """Raise naming ``key``'s unknown keys and the allowed ones."""
     unknown = sorted(set(values) - set(allowed))
     if unknown:
         raise ValueError(f"unknown key(s) {unknown} in '{key}'; allowed: {list(allowed)}")
@@ -38,8 +39,16 @@ def _refuse_unknown(values: Mapping, allowed, key: str) -> None:
 def build(cls: type[T], node: Any, key: str) -> T:
     """cls(**node), refusing unknown keys with the allowed ones named."""
     values = to_dict(node)
-    _refuse_unknown(values, [f.name for f in dataclasses.fields(cls)], key)
+    refuse_unknown(values, [f.name for f in dataclasses.fields(cls)], key)
     return cls(**values)
+
+
+def build_seeds(node: Any, key: str) -> list[int]:
+    """A non-empty list of integer seeds >= 0 from a list (or a single int) at config ``key``."""
+    seeds = [node] if isinstance(node, int) else list(node)
+    if not seeds or not all(isinstance(s, int) and s >= 0 for s in seeds):
+        raise ValueError(f"{key} must be a non-empty list of integers >= 0, got {seeds!r}")
+    return seeds
 
 
 def build_sea_states(node: Mapping) -> dict[str, SeaState]:
@@ -57,8 +66,8 @@ def build_sea_states(node: Mapping) -> dict[str, SeaState]:
 def build_heave_model(sea_state: SeaState, ship: Mapping, waves: Mapping) -> WinchHeaveModel:
     """The winch-heave model of one sea state from the ``ship`` and ``waves`` groups."""
     ship, waves = to_dict(ship), to_dict(waves)
-    _refuse_unknown(ship, ("rao", "heading_deg", "crane"), "ship")
-    _refuse_unknown(waves, ("duration", "dt", *_SYNTHESIS_KEYS), "waves")
+    refuse_unknown(ship, ("rao", "heading_deg", "crane"), "ship")
+    refuse_unknown(waves, ("duration", "dt", *_SYNTHESIS_KEYS), "waves")
     crane = build(CraneGeometry, ship.get("crane", {}), "ship.crane")
     synth = {k: waves[k] for k in _SYNTHESIS_KEYS if k in waves}
     return WinchHeaveModel(
@@ -110,7 +119,7 @@ def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
 def build_scenario(node: Mapping) -> Scenario:
     """The case of the ``scenario`` group: ``name`` and ``reference`` (null or an offset profile)."""
     values = to_dict(node)
-    _refuse_unknown(values, ("name", "reference"), "scenario")
+    refuse_unknown(values, ("name", "reference"), "scenario")
     if not isinstance(values.get("name"), str):
         raise ValueError(f"scenario.name must be a string, got {values.get('name')!r}")
     ref = values.get("reference")

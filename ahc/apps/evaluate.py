@@ -23,7 +23,7 @@ from omegaconf import DictConfig
 
 from ahc.config import (
     build_controller, build_disturbance, build_heave_model, build_noise, build_scenario, build_sea_states,
-    build_winch, to_dict,
+    build_seeds, build_winch, refuse_unknown, to_dict,
 )
 from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
@@ -51,25 +51,16 @@ class Runner:
 def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
     """A classical law (`build_controller`) or, with ``kind: policy``, a trained policy from
     ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at."""
-    if to_dict(node).get("kind") != "policy":
-        law = build_controller(node, winch)
-        return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
     values = to_dict(node)
-    unknown = sorted(set(values) - {"kind", "path"})
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in 'controller'; allowed for kind policy: ['kind', 'path']")
+    if values.get("kind") != "policy":
+        law = build_controller(values, winch)
+        return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
+    refuse_unknown(values, ("kind", "path"), "controller")
     path = str(values.get("path"))
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
     return Runner(str(meta.get("agent", "policy")), float(meta["dt"]), u_max,
                   lambda exo: run_actor(policy, exo, winch, steps, u_max))
-
-
-def _seeds(cfg: DictConfig) -> list[int]:
-    seeds = list(cfg.seeds) if not isinstance(cfg.seeds, int) else [cfg.seeds]
-    if not seeds or not all(isinstance(s, int) and s >= 0 for s in seeds):
-        raise ValueError(f"seeds must be a non-empty list of integers >= 0, got {seeds!r}")
-    return seeds
 
 
 def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
@@ -82,7 +73,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     noise, dist = build_noise(cfg.noise, dt), build_disturbance(cfg.disturbance, dt)
     if cfg.heave.source not in HEAVE_SOURCES:
         raise ValueError(f"heave.source must be one of {HEAVE_SOURCES}, got {cfg.heave.source!r}")
-    seeds = _seeds(cfg)
+    seeds = build_seeds(cfg.seeds, "seeds")
     t0 = time.perf_counter()
     if cfg.heave.source == "file":
         h = load_heave_csv(cfg.heave.path, float(cfg.heave.dt), cfg.heave.rate)
@@ -119,7 +110,7 @@ def main(cfg: DictConfig) -> None:
     if cfg.skip_existing and completed_run(out, cfg, "metrics.csv"):
         print(f"skipped: {out / 'metrics.csv'} exists from the same config")
         return
-    write_run_record(out, cfg, _seeds(cfg)[0])
+    write_run_record(out, cfg, build_seeds(cfg.seeds, "seeds")[0])
     result = evaluate(cfg, dict(hc.runtime.choices))
     # Traces and PSDs first, metrics.csv last: a run with metrics.csv is complete.
     if cfg.traces:

@@ -23,20 +23,13 @@ from torchrl.checkpoint import resolve_checkpoint_path, resume_config
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
-    build, build_disturbance, build_env_config, build_heave_model, build_noise, build_sea_states, build_winch,
-    to_dict,
+    build, build_disturbance, build_env_config, build_heave_model, build_noise, build_sea_states, build_seeds,
+    build_winch, to_dict,
 )
 from ahc.envs import RecordedHeave
 from ahc.evaluation.harness import Scenario, exogenous, metrics_table, run_actor, signals, synthetic_heave
 from ahc.evaluation.traces import write_learning_curve
 from ahc.runinfo import atomic_write_csv, write_run_record
-
-
-def _seeds(node, key: str) -> list[int]:
-    seeds = list(node)
-    if not seeds or not all(isinstance(s, int) and s >= 0 for s in seeds):
-        raise ValueError(f"{key} must be a non-empty list of integers >= 0, got {seeds!r}")
-    return seeds
 
 
 def build_agent_config(node) -> AgentConfig:
@@ -61,7 +54,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     spectra = (None if noise is None else noise.spectrum, None if dist is None else dist.spectrum)
 
     def held_out(node, key):
-        seeds = _seeds(node.seeds, f"{key}.seeds")
+        seeds = build_seeds(node.seeds, f"{key}.seeds")
         return exogenous(*synthetic_heave(models, seeds, float(node.duration), env_cfg.dt, env_cfg.dt), env_cfg.dt,
                          env_cfg.dt, *spectra)
 
