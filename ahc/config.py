@@ -9,11 +9,15 @@ from typing import Any, TypeVar
 from omegaconf import DictConfig, OmegaConf
 
 from ahc.controllers import CONTROLLERS, LinearLaw
+from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
 from ahc.envs.heave_env import EnvConfig
 from ahc.evaluation.harness import Scenario
 from ahc.ocean.rao import load_rao
 from ahc.ocean.ship_motion import CraneGeometry, WinchHeaveModel
 from ahc.ocean.spectra import SeaState
+from ahc.optimal.oracle import OracleConfig
+from ahc.prediction.autoregressive import ARConfig
+from ahc.prediction.preview import PreviewConfig
 from ahc.signals import BandLimitedSignal, FlatSpectrum, OffsetProfile
 from ahc.winch import WinchParams
 
@@ -114,6 +118,32 @@ def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
         raise ValueError(f"controller.kind must be one of {list(CONTROLLERS)}, got {kind!r}")
     config_cls, make = CONTROLLERS[kind]
     return make(build(config_cls, values, "controller"), winch)
+
+
+def build_mpc(node: Mapping, winch: WinchParams) -> ModelPredictiveController:
+    """The MPC of ``controller=mpc``: `MPCConfig`'s keys, ``predictor`` a mapping of `ARConfig`'s."""
+    values = to_dict(node)
+    values.pop("kind", None)
+    predictor = build(ARConfig, values.pop("predictor", None) or {}, "controller.predictor")
+    return ModelPredictiveController(build(MPCConfig, {**values, "predictor": predictor}, "controller"), winch)
+
+
+def build_preview(node: Mapping | None) -> PreviewConfig:
+    """The observed heave preview of the ``preview`` group (`PreviewConfig`; ``predictor`` as `ARConfig`)."""
+    values = to_dict(node or {})
+    predictor = build(ARConfig, values.pop("predictor", None) or {}, "preview.predictor")
+    return build(PreviewConfig, {**values, "predictor": predictor}, "preview")
+
+
+def build_oracle(node: Mapping, dt: float, u_max: float) -> OracleConfig | None:
+    """The bound of the ``oracle`` keys (``enabled`` and `OracleConfig`'s window, overlap, r_u) on the
+    record grid dt [s] with the controller's u_max, or None when disabled."""
+    values = to_dict(node)
+    enabled = values.pop("enabled", True)
+    if not isinstance(enabled, bool):
+        raise ValueError(f"oracle.enabled must be true or false, got {enabled!r}")
+    refuse_unknown(values, ("window", "overlap", "r_u"), "oracle")
+    return build(OracleConfig, {**values, "dt": dt, "u_max": u_max}, "oracle") if enabled else None
 
 
 def build_scenario(node: Mapping) -> Scenario:

@@ -11,6 +11,7 @@ defaults:
   - agent: ddpg
   - noise: none
   - disturbance: none
+  - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
   - _self_
 
 seed: 0

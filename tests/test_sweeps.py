@@ -25,6 +25,18 @@ def test_launchers_run_every_job_in_its_own_directory(tmp_path, launcher):
     assert (tmp_path / "0" / "traces.rrd").is_file() and (tmp_path / "1" / "traces.rrd").is_file()
 
 
+def test_the_ray_launcher_runs_the_jobs_on_a_local_ray_instance(tmp_path):
+    """hydra/launcher=ray (the ``ray`` extra) on a Ray instance started on 127.0.0.1; skipped without the extra."""
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher")
+    import torchrl  # noqa: F401  (the extra's cloudpickle<3 must leave torchrl importable)
+
+    proc = _sweep(tmp_path, "traces=false", "hydra/launcher=ray", "+hydra.launcher.ray.init._node_ip_address=127.0.0.1",
+                  "+hydra.launcher.ray.init.num_cpus=2", "+hydra.launcher.ray.init.include_dashboard=false")
+    assert proc.returncode == 0, proc.stderr
+    controllers = [pd.read_csv(tmp_path / str(i) / "metrics.csv")["controller"].item() for i in (0, 1)]
+    assert controllers == ["pd", "feedforward"]
+
+
 def test_a_rerun_sweep_skips_completed_jobs(tmp_path):
     assert _sweep(tmp_path, "traces=false").returncode == 0
     (tmp_path / "1" / "metrics.csv").unlink()  # as if the sweep was killed during job 1

@@ -5,7 +5,9 @@ and ``policy.json`` (what it needs from the env: control step, sub-steps, bound,
     policy, meta = load_policy("runs/train/<date>/policy")     # policy(obs (B, 4)) -> u_p (B, 1)
 
 Outside ahc: ``torch.export.load("policy.pt2").module()(obs)``. The observation is the env's
-[z_w - r, zdot_w - rdot, z_winch, zdot_winch] [m, m/s] at t_k; the action u_p is held over dt.
+[z_w - r, zdot_w - rdot, z_winch, zdot_winch] [m, m/s] at t_k, followed by the heave preview that
+``policy.json``'s ``preview`` describes (`ahc.prediction.PreviewConfig`) if it has one; the action u_p
+is held over dt.
 """
 
 from __future__ import annotations
@@ -44,7 +46,8 @@ def export_policy(policy: torch.nn.Module, folder: str | Path, meta: dict) -> Pa
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     batch = torch.export.Dim("batch", min=1)
-    program = torch.export.export(policy.eval(), (torch.zeros(2, 4),), dynamic_shapes=({0: batch},))
+    n_obs = 4 + int(meta.get("preview", {}).get("steps", 0))
+    program = torch.export.export(policy.eval(), (torch.zeros(2, n_obs),), dynamic_shapes=({0: batch},))
     with atomic_path(folder / PROGRAM) as tmp:
         torch.export.save(program, tmp)
     atomic_write_bytes(folder / META, json.dumps(meta, indent=2).encode())

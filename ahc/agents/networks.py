@@ -26,14 +26,16 @@ CRITICS = {
 
 class ObservationScale(nn.Module):
     """obs / scale, with a fixed per-feature scale (1 = no scaling): z and zdot differ by orders of
-    magnitude between sea states, and a network learns faster on features of order one."""
+    magnitude between sea states, and a network learns faster on features of order one. The scale
+    has 4 numbers for [z_w, zdot_w, z_winch, zdot_winch]; heave-preview features (n_obs > 4) share
+    z_winch's."""
 
-    def __init__(self, scale: Sequence[float]):
+    def __init__(self, scale: Sequence[float], n_obs: int = 4):
         super().__init__()
         scale = torch.as_tensor(scale, dtype=torch.float32)
         if scale.shape != (4,) or not bool(torch.isfinite(scale).all() and (scale > 0).all()):
             raise ValueError(f"agent.obs_scale must be 4 finite numbers > 0, got {scale.tolist()}")
-        self.register_buffer("scale", scale)
+        self.register_buffer("scale", torch.cat([scale, scale[2].repeat(n_obs - 4)]))
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return obs / self.scale
@@ -42,13 +44,14 @@ class ObservationScale(nn.Module):
 class TwoBranchCritic(nn.Module):
     """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU)."""
 
-    def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0):
+    def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0,
+                 n_obs: int = 4):
         super().__init__()
         if variant not in CRITICS:
             raise ValueError(f"agent.critic must be one of {list(CRITICS)}, got {variant!r}")
         state, action, joint = CRITICS[variant]
-        self.scale, self.u_max = ObservationScale(obs_scale), float(u_max)
-        self.state = MLP(in_features=4, out_features=state[-1], num_cells=list(state[:-1]),
+        self.scale, self.u_max = ObservationScale(obs_scale, n_obs), float(u_max)
+        self.state = MLP(in_features=n_obs, out_features=state[-1], num_cells=list(state[:-1]),
                          activation_class=nn.ReLU, activate_last_layer=True)
         self.action = MLP(in_features=1, out_features=action[-1], num_cells=list(action[:-1]),
                           activation_class=nn.ReLU, activate_last_layer=True)
@@ -60,11 +63,12 @@ class TwoBranchCritic(nn.Module):
         return self.joint(torch.cat([s, a], dim=-1))
 
 
-def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256)):
-    """Deterministic actor: ``observation`` -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
+def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
+               n_obs: int = 4):
+    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
     net = nn.Sequential(
-        ObservationScale(obs_scale),
-        MLP(in_features=4, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU),
+        ObservationScale(obs_scale, n_obs),
+        MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU),
     )
     return TensorDictSequential(
         TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
@@ -72,12 +76,13 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
     )
 
 
-def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256)):
+def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
+                   n_obs: int = 4):
     """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
     on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
     net = nn.Sequential(
-        ObservationScale(obs_scale),
-        MLP(in_features=4, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU),
+        ObservationScale(obs_scale, n_obs),
+        MLP(in_features=n_obs, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
     return ProbabilisticActor(
@@ -88,12 +93,12 @@ def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden
     )
 
 
-def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4) -> ValueOperator:
-    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max), in_keys=["observation", "action"])
+def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, n_obs: int = 4) -> ValueOperator:
+    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, n_obs), in_keys=["observation", "action"])
 
 
 class DeterministicPolicy(nn.Module):
-    """A snapshot of the actor as a plain module: observation (B, 4) -> u_p (B, 1) in [-u_max, u_max].
+    """A snapshot of the actor as a plain module: observation (B, n_obs) -> u_p (B, 1) in [-u_max, u_max].
 
     The same function as the TorchRL actor (ReLU MLP, then u_max tanh), written as a chain of
     ``addmm`` on copied weights: about twice as fast per call as the module tree at small batches

@@ -28,6 +28,7 @@ from torchrl.record.loggers import CSVLogger
 from ahc.agents.export import export_policy
 from ahc.agents.off_policy import Agent
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
 from ahc.runinfo import atomic_write_csv
 from ahc.winch import WinchParams
@@ -101,9 +102,10 @@ class Trainer:
     def __init__(
         self, agent: Agent, cfg: TrainConfig, env_cfg: EnvConfig, winch: WinchParams, pool: RecordedHeave,
         validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
-        resume_path: Path | None = None, run_config: dict | None = None,
+        resume_path: Path | None = None, run_config: dict | None = None, preview: PreviewConfig | None = None,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
+        self.preview = preview
         self.pool, self.validation, self.out, self.seed = pool, validation, Path(out), seed
         self.scenario, self.noise, self.disturbance = scenario, noise, disturbance
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
@@ -133,7 +135,8 @@ class Trainer:
     def evaluate(self) -> pd.DataFrame:
         """The deterministic policy on the held-out histories: one row per sea state and seed."""
         exo = self.validation
-        rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max)
+        rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max,
+                            preview=self.preview)
         table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
                               self.env_cfg.u_max)
         table.insert(0, "frames", self.state.frames)

@@ -22,13 +22,13 @@ from hydra.utils import to_absolute_path
 from omegaconf import DictConfig
 
 from ahc.config import (
-    build_controller, build_disturbance, build_heave_model, build_noise, build_scenario, build_sea_states,
-    build_seeds, build_winch, refuse_unknown, to_dict,
+    build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
+    build_scenario, build_sea_states, build_seeds, build_winch, refuse_unknown, to_dict,
 )
 from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
-    Exogenous, Rollout, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law, signals,
-    synthetic_heave, trace_dict,
+    Exogenous, Rollout, exogenous, metrics_table, oracle_table, psd_table, resample_record, run_actor, run_law,
+    run_mpc, signals, synthetic_heave, trace_dict,
 )
 from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
@@ -49,9 +49,12 @@ class Runner:
 
 
 def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
-    """A classical law (`build_controller`) or, with ``kind: policy``, a trained policy from
-    ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at."""
+    """A classical law (`build_controller`), the MPC (``kind: mpc``) or, with ``kind: policy``, a trained
+    policy from ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at."""
     values = to_dict(node)
+    if values.get("kind") == "mpc":
+        mpc = build_mpc(values, winch)
+        return Runner(mpc.name, mpc.dt, mpc.u_max, lambda exo: run_mpc(mpc, exo, winch, n_substeps))
     if values.get("kind") != "policy":
         law = build_controller(values, winch)
         return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
@@ -59,8 +62,9 @@ def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
     path = str(values.get("path"))
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
+    preview = build_preview(meta.get("preview"))
     return Runner(str(meta.get("agent", "policy")), float(meta["dt"]), u_max,
-                  lambda exo: run_actor(policy, exo, winch, steps, u_max))
+                  lambda exo: run_actor(policy, exo, winch, steps, u_max, preview=preview))
 
 
 def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
@@ -93,6 +97,10 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     )
     sig = signals(exo, controller.run(exo))
     table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max)
+    oracle = build_oracle(cfg.oracle, record_dt, controller.u_max)
+    if oracle is not None:
+        table = table.join(oracle_table(exo, oracle, winch))
+        table["fraction_of_oracle"] = table["compensation_pct"] / table["oracle_pct"]
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
@@ -119,7 +127,7 @@ def main(cfg: DictConfig) -> None:
     atomic_write_csv(out / "metrics.csv", result["metrics"])
     columns = ["sea_state", "seed", "controller", "scenario", "compensation_pct", "compensated_rms_m",
                "u_saturated_pct", "swash_saturated_pct"]
-    columns += [c for c in ("tracking_rms_m", "snr_db") if c in result["metrics"]]
+    columns += [c for c in ("tracking_rms_m", "snr_db", "oracle_pct", "fraction_of_oracle") if c in result["metrics"]]
     with pd.option_context("display.width", 200, "display.max_columns", 20):
         print(result["metrics"][columns].round(3).to_string(index=False))
     print(f"simulated in {result['elapsed_s']:.2f} s; results: {out / 'metrics.csv'}")

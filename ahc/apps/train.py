@@ -23,8 +23,8 @@ from torchrl.checkpoint import resolve_checkpoint_path, resume_config
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
-    build, build_disturbance, build_env_config, build_heave_model, build_noise, build_sea_states, build_seeds,
-    build_winch, to_dict,
+    build, build_disturbance, build_env_config, build_heave_model, build_noise, build_preview, build_sea_states,
+    build_seeds, build_winch, to_dict,
 )
 from ahc.envs import RecordedHeave
 from ahc.evaluation.harness import Scenario, exogenous, metrics_table, run_actor, signals, synthetic_heave
@@ -58,23 +58,28 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         return exogenous(*synthetic_heave(models, seeds, float(node.duration), env_cfg.dt, env_cfg.dt), env_cfg.dt,
                          env_cfg.dt, *spectra)
 
-    pool = RecordedHeave.from_model(
-        models[train_sea], train_cfg.pool_records, train_cfg.pool_duration, env_cfg.dt,
-        torch.Generator().manual_seed(int(cfg.seed)), random_window=True,
-    )
-    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs)
+    preview = build_preview(cfg.get("preview"))
+    records = models[train_sea].sample(train_cfg.pool_records, train_cfg.pool_duration, env_cfg.dt,
+                                       torch.Generator().manual_seed(int(cfg.seed)))
+    ahead = None  # the pool's preview, predicted from its noise-free records
+    if preview.steps:
+        z = records.z.double().numpy()
+        ahead = torch.as_tensor(preview.channels(z, z, env_cfg.dt), dtype=records.z.dtype)
+    pool = RecordedHeave(records.z, records.zdot, env_cfg.dt, random_window=True, preview=ahead)
+    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, n_obs=4 + preview.steps)
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
-            "trained_on": train_sea, "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate}
+            "trained_on": train_sea, "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
+            "preview": preview.to_dict()}
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
-        run_config=OmegaConf.to_container(cfg, resolve=False),
+        run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview,
     )
     state = trainer.run(meta, progress=bool(cfg.progress))
     write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"))
     policy, _ = load_policy(out / "policy")
     exo = held_out(cfg.final, "final")
-    rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max)
+    rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
     table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))

@@ -6,7 +6,8 @@ first two. The action u_p,k is held over [t_k, t_{k+1}) and the reward of the tr
 is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced.
 With a reference (a commanded payload offset r(t), e.g. offset tracking) the observation carries
 z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
-computed from z_w + z_winch - r.
+computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(..., preview=)`)
+appends its P channels, the previewed z_winch(t_k + j stride dt), to the observation: (B, 4 + P).
 """
 
 from __future__ import annotations
@@ -80,7 +81,8 @@ class _Progress:
 class HeaveCompensationEnv(EnvBase):
     """B independent winches, each with its own heave history, noise, disturbance and clock.
 
-    Keys: ``observation`` (B, 4) measured [z_w, zdot_w, z_winch, zdot_winch]; ``winch_state``
+    Keys: ``observation`` (B, 4 [+ P]) measured [z_w, zdot_w, z_winch, zdot_winch] [+ heave preview];
+    ``winch_state``
     (B, 4) true [x_p, dp (MPa), zdot_w (m/s), z_w (m)]; ``heave`` (B, 2) true [z_winch, zdot_winch];
     ``time`` (B, 1) [s]; ``reference`` (B, 2) [r (m), rdot (m/s)] (zero without a reference
     source); ``action`` (B, 1) u_p; ``reward`` (B, 1).
@@ -122,6 +124,7 @@ class HeaveCompensationEnv(EnvBase):
             winch, config.dt, config.n_substeps, dtype=dtype, device=self.device, check_finite=False
         )
         self.rng = torch.Generator()
+        self.n_preview = int(getattr(heave, "preview_channels", 0))
         self._make_specs(batch_size)
         b, dev = batch_size, self.device
         # Heave records one sample longer than the episode when the rate is a forward difference.
@@ -136,6 +139,8 @@ class HeaveCompensationEnv(EnvBase):
         self._noise = None if noise is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
         self._dist = None if disturbance is None else torch.zeros(config.episode_steps, 1, b, dtype=dtype, device=dev)
         self._ref = None if reference is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
+        self._preview = None if not self.n_preview else torch.zeros(
+            self._n_heave, self.n_preview, b, dtype=dtype, device=dev)
         self._no_ref = torch.zeros(2, b, dtype=dtype, device=dev)
         self.set_seed(secrets.randbits(32) if seed is None else seed)  # leaves torch's global RNG alone
 
@@ -143,7 +148,7 @@ class HeaveCompensationEnv(EnvBase):
     def _make_specs(self, b: int) -> None:
         f, dev = self.dtype, self.device
         self.observation_spec = Composite(
-            observation=Unbounded(shape=(b, 4), dtype=f, device=dev),
+            observation=Unbounded(shape=(b, 4 + self.n_preview), dtype=f, device=dev),
             winch_state=Unbounded(shape=(b, 4), dtype=f, device=dev),
             heave=Unbounded(shape=(b, 2), dtype=f, device=dev),
             time=Unbounded(shape=(b, 1), dtype=f, device=dev),
@@ -201,8 +206,10 @@ class HeaveCompensationEnv(EnvBase):
     # -- internals -----------------------------------------------------------------------------
     def _reset_envs(self, ids: torch.Tensor) -> None:
         n, gen, dev = len(ids), self.rng, self.device
-        z, zdot = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
+        z, zdot, *preview = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
         self._store(self._heave, ids, torch.stack([z, zdot], dim=-1))
+        if self._preview is not None:
+            self._store(self._preview, ids, preview[0])
         if self._noise is not None:
             self._store(self._noise, ids, self.noise_source.sample(ids.cpu(), self._n_heave, gen))
         if self._dist is not None:
@@ -254,6 +261,9 @@ class HeaveCompensationEnv(EnvBase):
         if self._ref is not None:
             z_w, zdot_w = z_w - ref[0], zdot_w - ref[1]
         b, f = self.batch_size[0], self.dtype
+        measured = torch.stack([z_w, zdot_w, heave[0], rate_obs])
+        if self._preview is not None:
+            measured = torch.cat([measured, self._history(self._preview)])
         if self._now.common_k is not None:
             time = torch.full((b, 1), self._now.common_k * self.config.dt, dtype=f, device=self.device)
         else:
@@ -261,7 +271,7 @@ class HeaveCompensationEnv(EnvBase):
         return TensorDict(
             {
                 # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1
-                "observation": torch.stack([z_w, zdot_w, heave[0], rate_obs]).T,
+                "observation": measured.T,
                 "winch_state": self._now.x,
                 "heave": heave.T,
                 "time": time,

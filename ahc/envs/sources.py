@@ -2,7 +2,8 @@
 
 Every source answers ``sample(env_ids, n_samples, generator)`` with histories on the control grid
 t_k = k dt for the environments being reset: heave as (z, zdot) each (n, n_samples), signals as
-(n, n_samples, channels).
+(n, n_samples, channels). A heave source with ``preview_channels`` P > 0 (a `RecordedHeave` with a
+preview) returns (z, zdot, preview (n, n_samples, P)): the preview cut from the same windows.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ if TYPE_CHECKING:
 
 class HeaveSource(Protocol):
     dt: float
+    preview_channels: int
 
     def sample(
         self, env_ids: torch.Tensor, n_samples: int, generator: torch.Generator
@@ -34,6 +36,8 @@ class SignalSource(Protocol):
 
 class SyntheticHeave:
     """A fresh, independent realisation of the sea for every reset environment."""
+
+    preview_channels = 0
 
     def __init__(self, model: "WinchHeaveModel", dt: float):
         self.model, self.dt = model, dt
@@ -69,16 +73,26 @@ class RecordedHeave:
 
     random_window=True: each reset takes a random record and a random start (training on a pool of
     long histories). False: environment i replays record i % R from its start (evaluation).
+    preview: (R, K, P) the heave preview at each sample (`ahc.prediction.PreviewConfig.channels`), or None.
     """
 
-    def __init__(self, z: torch.Tensor, zdot: torch.Tensor, dt: float, random_window: bool = True):
+    def __init__(self, z: torch.Tensor, zdot: torch.Tensor, dt: float, random_window: bool = True,
+                 preview: torch.Tensor | None = None):
         z, zdot = torch.atleast_2d(torch.as_tensor(z)), torch.atleast_2d(torch.as_tensor(zdot))
         if z.shape != zdot.shape:
             raise ValueError(f"heave z {tuple(z.shape)} and zdot {tuple(zdot.shape)} differ in shape")
-        if not (torch.isfinite(z).all() and torch.isfinite(zdot).all()):
+        channels = [z[..., None], zdot[..., None]]
+        if preview is not None:
+            preview = torch.as_tensor(preview, dtype=z.dtype)
+            if preview.ndim != 3 or preview.shape[:2] != z.shape:
+                raise ValueError(
+                    f"heave preview {tuple(preview.shape)} must be (R, K, P) with (R, K) = {tuple(z.shape)}")
+            channels.append(preview)
+        self._zz = torch.cat(channels, dim=-1)
+        if not torch.isfinite(self._zz).all():
             raise ValueError("heave record contains NaN or inf")
-        self._zz = torch.stack([z, zdot], dim=-1)
         self.dt, self.random_window = dt, random_window
+        self.preview_channels = self._zz.shape[-1] - 2
 
     @classmethod
     def from_model(
@@ -91,7 +105,7 @@ class RecordedHeave:
 
     def sample(self, env_ids, n_samples, generator):
         w = _windows(self._zz, env_ids, n_samples, self.random_window, generator, "heave")
-        return w[..., 0], w[..., 1]
+        return (w[..., 0], w[..., 1], w[..., 2:]) if self.preview_channels else (w[..., 0], w[..., 1])
 
 
 class RecordedSignal:

@@ -7,8 +7,8 @@ the record grid (every `stride`-th sample), as the paper's Table 3 on its 0.1 s 
 Time alignment: the compensated motion at t_k is z_w(t_k) + z_winch(t_k) with z_w the true winch
 state at t_k; the control u_k applied over [t_k, t_k+1) is computed from measurements at t_k.
 Executors, equal to each other on the same signals (tested): `run_law` (a `LinearLaw`, compiled),
-`run_actor` (a plain module obs -> u_p, e.g. a trained actor) and `run_policy` (any TorchRL policy,
-through the env itself).
+`run_actor` (a plain module obs -> u_p, e.g. a trained actor), `run_policy` (any TorchRL policy,
+through the env itself) and `run_mpc` (the receding-horizon QP with its heave preview).
 """
 
 from __future__ import annotations
@@ -23,10 +23,13 @@ import pandas as pd
 import torch
 
 from ahc.controllers.law import LinearLaw
+from ahc.controllers.mpc import ModelPredictiveController
 from ahc.envs.reward import compensation_reward
 from ahc.evaluation import metrics
 from ahc.evaluation.fast_loop import run_linear_law
 from ahc.ocean.ship_motion import WinchHeaveModel
+from ahc.optimal.oracle import OracleConfig, oracle_rollout
+from ahc.prediction.preview import PreviewConfig
 from ahc.signals import FlatSpectrum, OffsetProfile, band_limited
 from ahc.winch import WinchParams
 
@@ -161,11 +164,12 @@ def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), 
 @torch.no_grad()
 def run_actor(
     actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
-    u_max: float = 10.0, dtype: torch.dtype = torch.float32,
+    u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
 ) -> Rollout:
-    """The closed loop of a plain module observation (B, 4) -> u_p (B, 1) (a trained actor) at exo.dt,
-    from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] with
-    noise, u clipped to u_max, n_substeps winch sub-steps) without its per-step TensorDict overhead."""
+    """The closed loop of a plain module observation (B, 4 [+ P]) -> u_p (B, 1) (a trained actor) at
+    exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
+    with noise, u clipped to u_max, n_substeps winch sub-steps, then the heave preview of `preview`,
+    predicted from the measured heave z_winch + noise) without its per-step TensorDict overhead."""
     from ahc.winch import WinchStepper
 
     b, k = exo.z.shape
@@ -184,6 +188,11 @@ def run_actor(
     offset = torch.stack([nz - r, nzd - rd, z, zdot], dim=-1)  # (k, b, 4)
     select = torch.zeros(4, 4, dtype=dtype)
     select[3, 0] = select[2, 1] = 1.0
+    if preview is not None and preview.steps:
+        measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
+        ahead = torch.as_tensor(preview.channels(exo.z, measured, exo.dt), dtype=dtype).transpose(0, 1)
+        offset = torch.cat([offset, ahead], dim=-1)  # (k, b, 4 + P)
+        select = torch.cat([select, torch.zeros(4, preview.steps, dtype=dtype)], dim=1)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
     x = torch.zeros(b, 4, dtype=dtype)
     states = torch.empty(k, b, 4, dtype=dtype)
@@ -197,14 +206,44 @@ def run_actor(
     return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
 
 
+def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams = WinchParams(),
+            n_substeps: int = 10) -> Rollout:
+    """The closed loop of `ModelPredictiveController` at exo.dt, from rest: at t_k it measures the winch
+    state and gets the heave preview of its config (`ahc.prediction.preview`, from the measured heave
+    z_winch + noise for ``predicted`` and ``none``) and the commanded reference over the horizon; the
+    disturbance acts on the plant only."""
+    from ahc.prediction.preview import heave_preview
+    from ahc.winch import WinchStepper
+
+    cfg = mpc.cfg
+    if not math.isclose(cfg.dt, exo.dt, rel_tol=1e-9):
+        raise ValueError(f"controller mpc runs at dt = {cfg.dt} s but the signals are at {exo.dt} s")
+    b, k = exo.z.shape
+    measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
+    target = heave_preview(cfg.preview, exo.z, measured, cfg.horizon, exo.dt, cfg.predictor)
+    if exo.reference is not None:
+        target = target - heave_preview("perfect", exo.reference[..., 0], exo.reference[..., 0], cfg.horizon, exo.dt)
+    stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=torch.float64, check_finite=False)
+    d = None if exo.disturbance is None else torch.as_tensor(exo.disturbance, dtype=torch.float64)
+    mpc.reset(b)
+    x = torch.zeros(b, 4, dtype=torch.float64)
+    states, actions = np.empty((b, k, 4)), np.empty((b, k))
+    for i in range(k):
+        states[:, i] = x.numpy()
+        actions[:, i] = mpc.act(states[:, i], target[:, i])
+        x = stepper.step(x, torch.from_numpy(actions[:, i]), None if d is None else d[:, i])
+    return Rollout(states, actions)
+
+
 def run_policy(
     policy, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1, u_max: float = 10.0,
-    transform=None, dtype: torch.dtype = torch.float64,
+    transform=None, dtype: torch.dtype = torch.float64, preview: PreviewConfig | None = None,
 ) -> Rollout:
     """The closed loop of any TorchRL policy through `HeaveCompensationEnv` at exo.dt, from rest.
 
     transform: an env transform the policy needs (e.g. `controller_primer`). Slower than `run_law`
     (the env's per-step overhead, docs/benchmarks.md) but it runs whatever acts on the env's keys.
+    preview: the heave preview appended to the observation (as `run_actor`).
     """
     from torchrl.envs import TransformedEnv
 
@@ -216,8 +255,13 @@ def run_policy(
     def record(x, name):
         return None if x is None else RecordedSignal(torch.as_tensor(x), exo.dt, random_window=False, name=name)
 
+    ahead = None
+    if preview is not None and preview.steps:
+        measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
+        ahead = torch.as_tensor(preview.channels(exo.z, measured, exo.dt))
+    heave = RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), exo.dt, random_window=False, preview=ahead)
     env = HeaveCompensationEnv(
-        RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), exo.dt, random_window=False), cfg, winch,
+        heave, cfg, winch,
         batch_size=b, noise=record(exo.noise, "noise"), disturbance=record(exo.disturbance, "disturbance"),
         reference=record(exo.reference, "reference"), dtype=dtype, seed=0,
     )
@@ -277,6 +321,26 @@ def metrics_table(
     if "noise_z" in sig:
         rows["snr_db"] = metrics.snr_db(z, sig["noise_z"])
     return pd.DataFrame(rows)
+
+
+def oracle_table(exo: Exogenous, cfg: OracleConfig, winch: WinchParams) -> pd.DataFrame:
+    """``oracle_pct``: the optimal bound (`ahc.optimal.oracle`) of every run on the record grid (cfg.dt
+    = the record step), knowing its heave, reference and disturbance (averaged over each record step)."""
+    s = exo.stride
+    z = exo.z[:, ::s]
+    k = z.shape[1]
+    ref = None if exo.reference is None else exo.reference[:, ::s, 0]
+    dist = None
+    if exo.disturbance is not None:  # the mean over [t_k, t_k+1) of the controller-grid samples
+        d = exo.disturbance[:, : (k - 1) * s].reshape(len(z), k - 1, s).mean(axis=-1)
+        dist = np.concatenate([d, d[:, -1:]], axis=1)
+    pct = []
+    for b in range(len(z)):
+        r = None if ref is None else ref[b]
+        res = oracle_rollout(z[b], cfg, winch, reference=r, disturbance=None if dist is None else dist[b])
+        err = z[b] + res.states[:, 3] - (0.0 if r is None else r)
+        pct.append(metrics.heave_compensation_pct(z[b], err))
+    return pd.DataFrame({"oracle_pct": pct})
 
 
 def psd_table(exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario) -> pd.DataFrame:

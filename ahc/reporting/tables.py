@@ -38,11 +38,17 @@ def gather(root: str | Path) -> pd.DataFrame:
 def table3(results: pd.DataFrame, scenario: str = "compensation") -> pd.DataFrame:
     """Compensation % per controller (rows) and sea state (columns) in ``scenario``: mean, std over
     seeds and runs, and n; from the evaluation runs when there are any (a training run's own final
-    evaluation uses other histories)."""
+    evaluation uses other histories). With ``oracle_pct`` in the runs, a row ``oracle``: the optimal
+    bound on the same histories (one value per sea state and seed)."""
     rows = results[results["scenario"] == scenario]
     if (rows["source"] == "evaluation").any():
         rows = rows[rows["source"] == "evaluation"]
     stats = rows.groupby(["controller", "sea_state"])["compensation_pct"].agg(["mean", "std", "count"])
+    if "oracle_pct" in rows and rows["oracle_pct"].notna().any():
+        bound = rows.dropna(subset=["oracle_pct"]).groupby(["sea_state", "seed"])["oracle_pct"].mean()
+        bound = bound.groupby("sea_state").agg(["mean", "std", "count"])
+        bound.index = pd.MultiIndex.from_product([["oracle"], bound.index], names=["controller", "sea_state"])
+        stats = pd.concat([stats, bound])
     out = stats.unstack("sea_state")
     seas = [s for s in SEAS if s in out["mean"].columns] + [s for s in out["mean"].columns if s not in SEAS]
     return out.reindex(columns=seas, level=1)

@@ -1,0 +1,124 @@
+"""Model predictive control with heave preview: a receding-horizon QP solved by OSQP at every step.
+
+At t_k the controller measures the winch state x_k = [x_p, dp (MPa), zdot_w, z_w] (swash sensor,
+pressure transducer, drum encoder) and receives a preview of the winch heave z_winch(t_k+j),
+j = 1..H: perfect (the true future, an explicit oracle input), predicted (`ahc.prediction`, from
+past measurements only) or none (the last measured heave held). It minimises
+sum_j (z_winch + z_w - r)^2 (t_k+j) + r_u sum_j u_j^2 over u_0..u_(H-1) under the exact ZOH
+winch model (gravity included, the disturbance unknown), |u_p| <= u_max and |x_p| <= x_p_max,
+applies u_0 over [t_k, t_k+1) and repeats. The QP is condensed (H variables per run) and the runs
+of a batch form one block-diagonal problem, so one OSQP call serves the batch; P and A never
+change, only q and the bounds, and each solve is warm-started from the previous solution.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+
+from ahc.prediction.autoregressive import ARConfig
+from ahc.prediction.preview import PREVIEW_KINDS
+from ahc.winch import WinchParams
+from ahc.winch.discrete import discrete_matrices
+
+
+@dataclass(frozen=True)
+class MPCConfig:
+    """horizon: preview and prediction steps H; dt: control step [s]; u_max: bound on |u_p|;
+    r_u: weight on u_p^2 [m^2]; preview: one of `PREVIEW_KINDS`; predictor: the heave predictor of
+    preview ``predicted``; eps: OSQP's absolute/relative tolerance; max_iter: OSQP iterations per solve."""
+
+    horizon: int = 50
+    dt: float = 0.1
+    u_max: float = 10.0
+    r_u: float = 1e-6
+    preview: str = "perfect"
+    predictor: ARConfig = ARConfig()
+    eps: float = 1e-6
+    max_iter: int = 4000
+
+    def __post_init__(self) -> None:
+        for name, low, strict in (("horizon", 1, False), ("dt", 0, True), ("u_max", 0, True),
+                                  ("r_u", 0, False), ("eps", 0, True), ("max_iter", 1, False)):
+            v = getattr(self, name)
+            bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
+            if bad or (v <= low if strict else v < low) or (name in ("horizon", "max_iter") and v != int(v)):
+                kind = "an integer" if name in ("horizon", "max_iter") else "a finite number"
+                raise ValueError(f"controller.{name} = {v!r} is out of range: must be {kind} "
+                                 f"{'>' if strict else '>='} {low}")
+        if self.preview not in PREVIEW_KINDS:
+            raise ValueError(f"controller.preview must be one of {PREVIEW_KINDS}, got {self.preview!r}")
+
+
+class ModelPredictiveController:
+    """The receding-horizon law for a batch of B runs (`reset(B)` before the first `act`)."""
+
+    name = "mpc"
+
+    def __init__(self, cfg: MPCConfig = MPCConfig(), winch: WinchParams = WinchParams()):
+        self.cfg, self.winch = cfg, winch
+        self.dt, self.u_max = cfg.dt, cfg.u_max
+        h = cfg.horizon
+        Ad, Bd, Ed = discrete_matrices(winch, cfg.dt)
+        # x_j = Ad^j x0 + sum_(i<j) Ad^(j-1-i) (Bd u_i + c), c = Ed g_acc, j = 1..H.
+        powers = [np.eye(4)]
+        for _ in range(h):
+            powers.append(Ad @ powers[-1])
+        c = Ed[:, 0] * winch.gravity_accel
+        self._free_x = np.stack(powers[1:])  # (H, 4, 4): x0 -> x_j
+        self._free_c = np.cumsum(np.stack([powers[j] @ c for j in range(h)]), axis=0)  # (H, 4)
+        impulse = np.stack([powers[j] @ Bd[:, 0] for j in range(h)])  # (H, 4): u_i -> x_(i+1+j)
+        lag = np.arange(h)[:, None] - np.arange(h)[None, :]
+        S = np.where((lag >= 0)[..., None], impulse[lag.clip(0)], 0.0)  # (H, H, 4)
+        self._S_z, self._S_p = S[..., 3], S[..., 0]
+        self._solver: osqp.OSQP | None = None
+        self._batch = 0
+        self.solve_times: list[float] = []
+
+    def reset(self, batch: int) -> None:
+        """Set up the block-diagonal OSQP problem of `batch` runs (matrices factorised once)."""
+        h, r_u = self.cfg.horizon, self.cfg.r_u
+        eye_b = sp.identity(batch, format="csc")
+        P = sp.kron(eye_b, sp.csc_matrix(2.0 * (self._S_z.T @ self._S_z + r_u * np.eye(h))), format="csc")
+        A = sp.kron(eye_b, sp.csc_matrix(np.vstack([np.eye(h), self._S_p])), format="csc")
+        self._solver = osqp.OSQP()
+        lo, hi = self._bounds(np.zeros((batch, 4)))
+        self._solver.setup(sp.triu(P, format="csc"), np.zeros(batch * h), A, lo, hi, eps_abs=self.cfg.eps,
+                           eps_rel=self.cfg.eps, max_iter=self.cfg.max_iter, warm_starting=True,
+                           polishing=False, verbose=False)
+        self._batch = batch
+        self.solve_times = []
+
+    def _free(self, x0: np.ndarray) -> np.ndarray:
+        """Free response (B, H, 4) of the states at t_1..t_H from x0 (B, 4) with u = 0."""
+        return np.einsum("jkl,bl->bjk", self._free_x, x0) + self._free_c
+
+    def _bounds(self, x0: np.ndarray, free: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        free = self._free(x0) if free is None else free
+        b, h, lim = x0.shape[0], self.cfg.horizon, self.winch.x_p_max
+        u = np.full((b, h), self.u_max)
+        lo = np.concatenate([-u, -lim - free[..., 0]], axis=1)
+        hi = np.concatenate([u, lim - free[..., 0]], axis=1)
+        # With |x_p(t_k)| <= x_p_max the free response stays inside the bounds (u = 0 is feasible);
+        # min/max only absorbs float rounding at the limit.
+        return np.minimum(lo, 0.0).reshape(-1), np.maximum(hi, 0.0).reshape(-1)
+
+    def act(self, x0: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """u_p (B,) for winch states x0 (B, 4) and the previewed target z_winch - r at t_1..t_H (B, H) [m]."""
+        if self._solver is None or x0.shape[0] != self._batch:
+            self.reset(x0.shape[0])
+        free = self._free(x0)
+        q = 2.0 * np.einsum("ji,bj->bi", self._S_z, target + free[..., 3])
+        lo, hi = self._bounds(x0, free)
+        t0 = time.perf_counter()
+        self._solver.update(q=q.reshape(-1), l=lo, u=hi)
+        res = self._solver.solve(raise_error=False)  # an iteration cap still gives a usable command
+        self.solve_times.append(time.perf_counter() - t0)
+        if res.x is None or not np.isfinite(res.x).all():
+            raise RuntimeError(f"MPC QP failed: OSQP status {res.info.status}")
+        return np.clip(res.x.reshape(self._batch, -1)[:, 0], -self.u_max, self.u_max)

@@ -1,0 +1,16 @@
+# Model predictive control with heave preview (docs/optimal.md): horizon H steps of dt [s] (the
+# preview length, 5 s), r_u the weight on u_p^2 [m^2], preview perfect | predicted | none, the AR
+# predictor of `predicted` (docs/prediction.md), OSQP's tolerance eps and iteration cap.
+kind: mpc
+horizon: 50
+dt: 0.1
+u_max: 10.0
+r_u: 1.0e-6
+preview: perfect
+predictor:
+  order: 128
+  fit_window: 1200.0
+  refit_every: 60.0
+  ridge: 1.0e-8
+eps: 1.0e-6
+max_iter: 4000
