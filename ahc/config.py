@@ -135,10 +135,10 @@ def build_preview(node: Mapping | None) -> PreviewConfig:
     return build(PreviewConfig, {**values, "predictor": predictor}, "preview")
 
 
-def build_oracle(node: Mapping, dt: float, u_max: float) -> OracleConfig | None:
-    """The bound of the ``oracle`` keys (``enabled`` and `OracleConfig`'s window, overlap, r_u) on the
-    record grid dt [s] with the controller's u_max, or None when disabled."""
-    values = to_dict(node)
+def build_oracle(node: Mapping | None, dt: float, u_max: float) -> OracleConfig | None:
+    """The bound of the ``oracle`` keys (``enabled`` and `OracleConfig`'s window, overlap, r_u; absent:
+    the defaults) on the record grid dt [s] with the controller's u_max, or None when disabled."""
+    values = to_dict(node or {})
     enabled = values.pop("enabled", True)
     if not isinstance(enabled, bool):
         raise ValueError(f"oracle.enabled must be true or false, got {enabled!r}")

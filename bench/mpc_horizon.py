@@ -45,9 +45,11 @@ def main(duration: float = 2000.0) -> None:
             t0 = time.perf_counter()
             sig = signals(exo, run_mpc(mpc, exo, winch))
             pct = heave_compensation_pct(sig["z_winch"], sig["compensated"])
-            rows.append({"horizon": h, "preview": preview, **dict(zip(exo.sea_states, pct)),
-                         "batch_solve_ms_mean": 1e3 * np.mean(mpc.solve_times), "wall_s": time.perf_counter() - t0})
-            print(rows[-1], flush=True)
+            rows.append({"horizon": h, "preview": preview, **dict(zip(exo.sea_states, pct.tolist())),
+                         "batch_solve_ms_mean": 1e3 * float(np.mean(mpc.solve_times)),
+                         "wall_s": time.perf_counter() - t0})
+            print(", ".join(f"{k} {v:.3f}" if isinstance(v, float) else f"{k} {v}" for k, v in rows[-1].items()),
+                  flush=True)
     with pd.option_context("display.width", 200, "display.max_columns", 20):
         print(pd.DataFrame(rows).round(3).to_string(index=False))
 

@@ -38,6 +38,11 @@ validation:             # held-out histories for policy selection (every train.e
 final:                  # fresh histories for the selected policy's report (metrics.csv)
   duration: 10000.0
   seeds: [2000]
+oracle:                 # the optimal bound on the final histories (oracle_pct in metrics.csv; docs/optimal.md)
+  enabled: true
+  window: 1000.0
+  overlap: 50.0
+  r_u: 1.0e-8
 
 hydra:
   run:

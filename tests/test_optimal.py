@@ -145,3 +145,18 @@ def test_bad_mpc_and_oracle_settings_are_refused_by_name():
     with pytest.raises(ValueError, match="oracle: z must be a finite"):
         oracle_rollout(np.array([0.0, np.nan, 1.0]))
     assert build_oracle({"enabled": False}, 0.1, 10.0) is None
+
+
+def test_noise_does_not_change_the_bound_and_a_repeated_history_is_solved_once():
+    from ahc.evaluation import harness
+    from ahc.signals import PAPER_NOISE
+
+    seas, seeds, z, zdot = _heave("moderate", 200.0, seed=21)
+    clean = exogenous(seas, seeds, z, zdot, 0.1, 0.1)
+    noisy = exogenous(seas, seeds, z, zdot, 0.1, 0.1, noise=PAPER_NOISE["high"])
+    first = oracle_table(clean, OracleConfig(), WINCH)
+    solved = len(harness._ORACLE_CACHE)
+    again = oracle_table(noisy, OracleConfig(), WINCH)
+    assert len(harness._ORACLE_CACHE) == solved and again.equals(first)
+    oracle_table(clean, OracleConfig(window=100.0), WINCH)  # other settings: another bound
+    assert len(harness._ORACLE_CACHE) == solved + 1

@@ -62,6 +62,17 @@ def test_the_predicted_preview_is_the_predictor_sampled_every_stride():
     np.testing.assert_array_equal(cfg.channels(z, z + 0.01, 0.1), full[..., 4::5])
 
 
+def test_error_features_are_the_compensated_motion_and_fold_into_the_snapshot():
+    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.02, 0.5, 0.4)), 10.0, 2, n_obs=6)
+    obs = torch.randn(8, 6)
+    features = agent.actor[0].module[0](obs)
+    expected = torch.stack([(obs[:, 0] + obs[:, 2]) / 0.01, (obs[:, 1] + obs[:, 3]) / 0.02, obs[:, 2] / 0.5,
+                            obs[:, 3] / 0.4, obs[:, 4] / 0.5, obs[:, 5] / 0.5], dim=1)
+    torch.testing.assert_close(features, expected)
+    action = agent.actor(TensorDict({"observation": obs}, [8]))["action"]
+    torch.testing.assert_close(agent.policy()(obs), action, rtol=1e-5, atol=1e-5)
+
+
 def test_a_preview_policy_exports_and_loads_with_its_observation_size(tmp_path):
     agent = make_agent(AgentConfig(), 10.0, 2, n_obs=9)
     obs = torch.randn(16, 9)

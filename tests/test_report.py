@@ -36,8 +36,13 @@ def test_report_gathers_the_runs_and_compares_with_table_3(sweep):
     assert table.loc["pd", "moderate"] == f"{mean:.2f} +- {std:.2f} (2)"
     assert float(table.loc["pd: paper", "moderate"]) == pytest.approx(PAPER_TABLE3.loc["pd", "moderate"])
     assert float(table.loc["pd: ours - paper", "moderate"]) == pytest.approx(mean - 89.8, abs=0.006)
+    # the bound: one value per sea state and seed, the same in both runs (same histories)
+    bound = results.groupby("seed")["oracle_pct"].agg(["min", "max"])
+    assert (bound["max"] - bound["min"]).max() < 1e-9 and (results["fraction_of_oracle"] < 1).all()
+    assert table.loc["oracle", "moderate"] == f"{bound['min'].mean():.2f} +- {bound['min'].std():.2f} (2)"
     report = (out / "report.md").read_text()
-    for figure in ("compensation_compensation.png", "psd_compensation.png", "traces_0.png", "traces_1.png"):
+    for figure in ("compensation_compensation.png", "psd_compensation.png", "net_heave.png", "traces_0.png",
+                   "traces_1.png"):
         assert f"(figures/{figure})" in report
         assert (out / "figures" / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -56,6 +56,7 @@ def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
     assert ev.returncode == 0, ev.stderr
     evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
     np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+    np.testing.assert_allclose(evaluated["oracle_pct"], metrics["oracle_pct"], rtol=1e-6)  # same histories
 
 
 def test_a_killed_run_resumes_to_the_same_counters(tmp_path):

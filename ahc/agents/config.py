@@ -6,6 +6,9 @@ import math
 from dataclasses import dataclass, field
 
 AGENTS = ("ddpg", "td3", "sac")
+#: the networks' input features: the observation as it is, or its first two entries replaced by the
+#: compensated motion and its rate, [z_w + z_winch, zdot_w + zdot_winch, z_winch, zdot_winch, ...]
+FEATURES = ("paper", "error")
 
 
 @dataclass(frozen=True)
@@ -13,7 +16,8 @@ class AgentConfig:
     """kind: ddpg | td3 | sac; critic: paper | paper_code (networks.CRITICS); actor_lr, critic_lr (Adam);
     tau: soft target update rate; gamma: discount; batch_size; buffer_size (replay, transitions);
     ou_theta, ou_sigma: Ornstein-Uhlenbeck exploration noise on u_p (DDPG; TD3 uses Gaussian
-    noise of std ``expl_sigma``); obs_scale: divide the observation by these 4 numbers (1 = none);
+    noise of std ``expl_sigma``); features: one of FEATURES (a fixed linear map of the observation
+    in front of the networks); obs_scale: divide the 4 features by these numbers (1 = none);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
 
@@ -28,6 +32,7 @@ class AgentConfig:
     ou_theta: float = 0.15
     ou_sigma: float = 0.0005
     expl_sigma: float = 0.1
+    features: str = "paper"
     obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
     policy_noise: float = 0.2
     noise_clip: float = 0.5
@@ -38,6 +43,8 @@ class AgentConfig:
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
+        if self.features not in FEATURES:
+            raise ValueError(f"agent.features must be one of {list(FEATURES)}, got {self.features!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
         for key in ("actor_lr", "critic_lr", "tau", "gamma", "ou_theta", "ou_sigma", "expl_sigma",
                     "policy_noise", "noise_clip", "alpha_init", "alpha_lr"):

@@ -25,32 +25,42 @@ CRITICS = {
 
 
 class ObservationScale(nn.Module):
-    """obs / scale, with a fixed per-feature scale (1 = no scaling): z and zdot differ by orders of
-    magnitude between sea states, and a network learns faster on features of order one. The scale
-    has 4 numbers for [z_w, zdot_w, z_winch, zdot_winch]; heave-preview features (n_obs > 4) share
-    z_winch's."""
+    """The networks' input features: (obs @ map) / scale. ``features='paper'``: map = identity (the
+    observation as it is); ``'error'``: the first two become z_w + z_winch and zdot_w + zdot_winch,
+    the compensated motion and its rate that the reward measures. The scale (1 = none) has 4
+    numbers, one per feature of [z_w or e, zdot_w or edot, z_winch, zdot_winch]; heave-preview
+    features (n_obs > 4) share z_winch's. z and zdot differ by orders of magnitude between sea
+    states and the compensated motion is millimetres: a network learns faster on features of order one."""
 
-    def __init__(self, scale: Sequence[float], n_obs: int = 4):
+    def __init__(self, scale: Sequence[float], n_obs: int = 4, features: str = "paper"):
         super().__init__()
         scale = torch.as_tensor(scale, dtype=torch.float32)
         if scale.shape != (4,) or not bool(torch.isfinite(scale).all() and (scale > 0).all()):
             raise ValueError(f"agent.obs_scale must be 4 finite numbers > 0, got {scale.tolist()}")
+        matrix = torch.eye(n_obs)
+        if features == "error":
+            matrix[2, 0] = matrix[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
         self.register_buffer("scale", torch.cat([scale, scale[2].repeat(n_obs - 4)]))
+        self.register_buffer("map", matrix)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return obs / self.scale
+        return (obs @ self.map) / self.scale
+
+    def input_matrix(self) -> torch.Tensor:
+        """(n_obs, n_obs): features = obs @ input_matrix()."""
+        return self.map / self.scale
 
 
 class TwoBranchCritic(nn.Module):
     """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU)."""
 
     def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0,
-                 n_obs: int = 4):
+                 n_obs: int = 4, features: str = "paper"):
         super().__init__()
         if variant not in CRITICS:
             raise ValueError(f"agent.critic must be one of {list(CRITICS)}, got {variant!r}")
         state, action, joint = CRITICS[variant]
-        self.scale, self.u_max = ObservationScale(obs_scale, n_obs), float(u_max)
+        self.scale, self.u_max = ObservationScale(obs_scale, n_obs, features), float(u_max)
         self.state = MLP(in_features=n_obs, out_features=state[-1], num_cells=list(state[:-1]),
                          activation_class=nn.ReLU, activate_last_layer=True)
         self.action = MLP(in_features=1, out_features=action[-1], num_cells=list(action[:-1]),
@@ -64,10 +74,10 @@ class TwoBranchCritic(nn.Module):
 
 
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-               n_obs: int = 4):
+               n_obs: int = 4, features: str = "paper"):
     """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
     net = nn.Sequential(
-        ObservationScale(obs_scale, n_obs),
+        ObservationScale(obs_scale, n_obs, features),
         MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU),
     )
     return TensorDictSequential(
@@ -77,11 +87,11 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
 
 
 def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-                   n_obs: int = 4):
+                   n_obs: int = 4, features: str = "paper"):
     """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
     on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
     net = nn.Sequential(
-        ObservationScale(obs_scale, n_obs),
+        ObservationScale(obs_scale, n_obs, features),
         MLP(in_features=n_obs, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
@@ -93,22 +103,22 @@ def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden
     )
 
 
-def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, n_obs: int = 4) -> ValueOperator:
-    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, n_obs), in_keys=["observation", "action"])
+def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, n_obs: int = 4,
+                features: str = "paper") -> ValueOperator:
+    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, n_obs, features), in_keys=["observation", "action"])
 
 
 class DeterministicPolicy(nn.Module):
     """A snapshot of the actor as a plain module: observation (B, n_obs) -> u_p (B, 1) in [-u_max, u_max].
 
-    The same function as the TorchRL actor (ReLU MLP, then u_max tanh), written as a chain of
-    ``addmm`` on copied weights: about twice as fast per call as the module tree at small batches
-    (the evaluation's 4-16 envs), free of torchrl for export, and unaffected by further training.
+    The same function as the TorchRL actor (feature map, ReLU MLP, then u_max tanh), written as a
+    chain of ``addmm`` on copied weights, the feature map folded into the first layer: about twice as
+    fast per call as the module tree at small batches (the evaluation's 4-16 envs), free of torchrl
+    for export, and unaffected by further training.
     """
 
-    def __init__(self, scale: torch.Tensor, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor],
-                 u_max: float):
+    def __init__(self, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor], u_max: float):
         super().__init__()
-        self.register_buffer("scale", scale.detach().clone())
         for i, (w, b) in enumerate(zip(weights, biases)):  # buffers w0, b0, w1, ...: x @ w_i + b_i
             self.register_buffer(f"w{i}", w.detach().T.contiguous())
             self.register_buffer(f"b{i}", b.detach().clone())
@@ -120,10 +130,11 @@ class DeterministicPolicy(nn.Module):
         linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
         weights, biases = [m.weight for m in linears], [m.bias for m in linears]
         weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
-        return cls(net[0].scale, weights, biases, u_max)
+        weights[0] = weights[0] @ net[0].input_matrix().T  # the feature map folded into the first layer
+        return cls(weights, biases, u_max)
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
-        buffers, h = self._buffers, observation / self.scale
+        buffers, h = self._buffers, observation
         for i in range(self.n_layers):
             h = torch.addmm(buffers[f"b{i}"], h, buffers[f"w{i}"])
             if i < self.n_layers - 1:

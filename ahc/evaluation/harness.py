@@ -13,6 +13,7 @@ through the env itself) and `run_mpc` (the receding-horizon QP with its heave pr
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import math
 from collections.abc import Mapping, Sequence
@@ -323,9 +324,26 @@ def metrics_table(
     return pd.DataFrame(rows)
 
 
+#: The bounds computed in this process, by the sha256 of their inputs: the jobs of a sweep (Hydra runs
+#: a multirun's jobs in one process) often share histories, e.g. the compensation and noise cases.
+_ORACLE_CACHE: dict[str, float] = {}
+
+
+def _bound(z: np.ndarray, cfg: OracleConfig, winch: WinchParams, r: np.ndarray | None, d: np.ndarray | None) -> float:
+    key = hashlib.sha256(repr((cfg, winch)).encode())
+    for x in (z, r, d):
+        key.update(b"-" if x is None else np.ascontiguousarray(x, dtype=np.float64).tobytes())
+    key = key.hexdigest()
+    if key not in _ORACLE_CACHE:
+        res = oracle_rollout(z, cfg, winch, reference=r, disturbance=d)
+        _ORACLE_CACHE[key] = float(metrics.heave_compensation_pct(z, z + res.states[:, 3] - (0.0 if r is None else r)))
+    return _ORACLE_CACHE[key]
+
+
 def oracle_table(exo: Exogenous, cfg: OracleConfig, winch: WinchParams) -> pd.DataFrame:
     """``oracle_pct``: the optimal bound (`ahc.optimal.oracle`) of every run on the record grid (cfg.dt
-    = the record step), knowing its heave, reference and disturbance (averaged over each record step)."""
+    = the record step), knowing its heave, reference and disturbance (averaged over each record step).
+    Noise does not enter: the bound is on the true heave."""
     s = exo.stride
     z = exo.z[:, ::s]
     k = z.shape[1]
@@ -334,12 +352,8 @@ def oracle_table(exo: Exogenous, cfg: OracleConfig, winch: WinchParams) -> pd.Da
     if exo.disturbance is not None:  # the mean over [t_k, t_k+1) of the controller-grid samples
         d = exo.disturbance[:, : (k - 1) * s].reshape(len(z), k - 1, s).mean(axis=-1)
         dist = np.concatenate([d, d[:, -1:]], axis=1)
-    pct = []
-    for b in range(len(z)):
-        r = None if ref is None else ref[b]
-        res = oracle_rollout(z[b], cfg, winch, reference=r, disturbance=None if dist is None else dist[b])
-        err = z[b] + res.states[:, 3] - (0.0 if r is None else r)
-        pct.append(metrics.heave_compensation_pct(z[b], err))
+    pct = [_bound(z[b], cfg, winch, None if ref is None else ref[b], None if dist is None else dist[b])
+           for b in range(len(z))]
     return pd.DataFrame({"oracle_pct": pct})
 
 

@@ -65,6 +65,21 @@ def psd_figure(psd: pd.DataFrame, path: Path, title: str) -> Path:
     return _save(fig, path)
 
 
+def heave_figure(run: dict[str, dict[str, np.ndarray]], path: Path, window_s: float = 1000.0) -> Path:
+    """The net heave at the winch z_winch per sea state over the first window (the paper's Fig. 2)."""
+    labels = list(run)
+    fig, axes = plt.subplots(len(labels), 1, figsize=(9, 1.7 * len(labels)), squeeze=False, sharex=True)
+    for ax, label in zip(axes[:, 0], labels):
+        t = run[label]["__time__"]
+        k = t <= window_s
+        ax.plot(t[k], run[label]["z_winch"][k], "k", lw=0.6)
+        ax.set_ylabel(f"{label.split('/')[0]}\n[m]", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle("net heave at the winch z_winch (cf. the paper's Fig. 2)")
+    return _save(fig, path)
+
+
 def trace_figure(runs: dict[str, dict[str, np.ndarray]], path: Path, title: str, window_s: float = 200.0) -> Path:
     """Compensated motion vs uncompensated heave (and the reference, if any) over the first window."""
     labels = list(runs)
@@ -75,7 +90,7 @@ def trace_figure(runs: dict[str, dict[str, np.ndarray]], path: Path, title: str,
         k = t <= window_s
         ax.plot(t[k], run["z_winch"][k], "k", lw=0.8, label="uncompensated z_winch")
         ax.plot(t[k], run["compensated"][k], lw=0.9, label="compensated")
-        if "reference" in run and np.any(run["reference"][k]):
+        if "reference" in run and np.any(run["reference"]):
             ax.plot(t[k], run["reference"][k], "--", lw=0.8, label="reference")
         ax.set_ylabel(f"{label}\n[m]", fontsize=8)
         ax.grid(alpha=0.3)

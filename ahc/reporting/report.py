@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ahc.evaluation.traces import read_traces
@@ -59,10 +60,15 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
             md += ["Offset tracking, RMS of c - r over the offset window [mm]:", "",
                    _markdown(tracking.round(1)), ""]
     traces = sorted(root.rglob("traces.rrd"))
-    for path in traces[:4]:
+    for i, path in enumerate(traces[:4]):
         runs = read_traces(path)
+        if i == 0:
+            fig = figures.heave_figure(runs, out / "figures" / "net_heave.png")
+            md += ["## Time histories", "", f"![net heave](figures/{fig.name})", ""]
         name = path.parent.relative_to(root).as_posix().replace("/", "_") or "run"
-        fig = figures.trace_figure(runs, out / "figures" / f"traces_{name}.png", f"{path.parent.name}: first 200 s")
+        offset = any(np.any(r.get("reference", 0.0)) for r in runs.values())
+        title = f"{path.parent.name}: first 200 s (cf. the paper's Fig. {7 if offset else 8})"
+        fig = figures.trace_figure(runs, out / "figures" / f"traces_{name}.png", title)
         md += [f"![traces {name}](figures/{fig.name})", ""]
     curves = {p.parent.relative_to(root).as_posix() or ".": pd.read_csv(p)
               for p in sorted(root.rglob("learning_curve.csv"))}

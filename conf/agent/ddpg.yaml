@@ -1,6 +1,7 @@
 # DDPG as in the paper's section 4: networks (critic: paper | paper_code), Adam learning rates,
 # soft target rate tau, discount gamma, batch, replay size, Ornstein-Uhlenbeck exploration on u_p;
-# obs_scale divides the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (1 = none).
+# features: paper (the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] as it is) or error
+# (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none).
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -12,6 +13,7 @@ buffer_size: 50000
 ou_theta: 0.15
 ou_sigma: 0.0005
 expl_sigma: 0.1
+features: paper
 obs_scale: [1.0, 1.0, 1.0, 1.0]
 policy_noise: 0.2
 noise_clip: 0.5
