@@ -47,7 +47,7 @@ class MPCConfig:
                                   ("r_u", 0, False), ("eps", 0, True), ("max_iter", 1, False)):
             v = getattr(self, name)
             bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
-            if bad or (v <= low if strict else v < low) or (name in ("horizon", "max_iter") and v != int(v)):
+            if bad or (v <= low if strict else v < low) or (name in ("horizon", "max_iter") and not isinstance(v, int)):
                 kind = "an integer" if name in ("horizon", "max_iter") else "a finite number"
                 raise ValueError(f"controller.{name} = {v!r} is out of range: must be {kind} "
                                  f"{'>' if strict else '>='} {low}")
