@@ -27,8 +27,8 @@ from ahc.config import (
 )
 from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
-    Exogenous, Rollout, exogenous, metrics_table, oracle_table, psd_table, resample_record, run_actor, run_law,
-    run_mpc, signals, synthetic_heave, trace_dict,
+    Exogenous, Rollout, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
+    run_mpc, signals, synthetic_heave, trace_dict, with_oracle,
 )
 from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
@@ -97,10 +97,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     )
     sig = signals(exo, controller.run(exo))
     table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max)
-    oracle = build_oracle(cfg.oracle, record_dt, controller.u_max)
-    if oracle is not None:
-        table = table.join(oracle_table(exo, oracle, winch))
-        table["fraction_of_oracle"] = table["compensation_pct"] / table["oracle_pct"]
+    table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max), winch)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))

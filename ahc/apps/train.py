@@ -28,7 +28,7 @@ from ahc.config import (
 )
 from ahc.envs import RecordedHeave
 from ahc.evaluation.harness import (
-    Scenario, exogenous, metrics_table, oracle_table, run_actor, signals, synthetic_heave,
+    Scenario, exogenous, metrics_table, run_actor, signals, synthetic_heave, with_oracle,
 )
 from ahc.evaluation.traces import write_learning_curve
 from ahc.runinfo import atomic_write_csv, write_run_record
@@ -83,10 +83,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     exo = held_out(cfg.final, "final")
     rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
     table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max)
-    oracle = build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max)
-    if oracle is not None:
-        table = table.join(oracle_table(exo, oracle, winch))
-        table["fraction_of_oracle"] = table["compensation_pct"] / table["oracle_pct"]
+    table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max), winch)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))

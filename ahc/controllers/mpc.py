@@ -13,7 +13,6 @@ change, only q and the bounds, and each solve is warm-started from the previous 
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
@@ -21,6 +20,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
+from ahc.controllers._checks import check_tuning
 from ahc.prediction.autoregressive import ARConfig
 from ahc.prediction.preview import PREVIEW_KINDS
 from ahc.winch import WinchParams
@@ -43,14 +43,11 @@ class MPCConfig:
     max_iter: int = 4000
 
     def __post_init__(self) -> None:
-        for name, low, strict in (("horizon", 1, False), ("dt", 0, True), ("u_max", 0, True),
-                                  ("r_u", 0, False), ("eps", 0, True), ("max_iter", 1, False)):
-            v = getattr(self, name)
-            bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
-            if bad or (v <= low if strict else v < low) or (name in ("horizon", "max_iter") and not isinstance(v, int)):
-                kind = "an integer" if name in ("horizon", "max_iter") else "a finite number"
-                raise ValueError(f"controller.{name} = {v!r} is out of range: must be {kind} "
-                                 f"{'>' if strict else '>='} {low}")
+        check_tuning(self, ("dt", "u_max", "eps"), ("r_u",))
+        for key in ("horizon", "max_iter"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ValueError(f"controller.{key} must be an integer >= 1, got {v!r}")
         if self.preview not in PREVIEW_KINDS:
             raise ValueError(f"controller.preview must be one of {PREVIEW_KINDS}, got {self.preview!r}")
 

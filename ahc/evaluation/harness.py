@@ -64,6 +64,11 @@ class Exogenous:
     reference: np.ndarray | None = None
 
     @property
+    def measured_z(self) -> np.ndarray:
+        """The heave a motion sensor reports at t_k: z + its noise [m] (B, K)."""
+        return self.z if self.noise is None else self.z + self.noise[..., 0]
+
+    @property
     def labels(self) -> list[str]:
         return [f"{sea}/seed_{seed}" for sea, seed in zip(self.sea_states, self.seeds)]
 
@@ -190,8 +195,7 @@ def run_actor(
     select = torch.zeros(4, 4, dtype=dtype)
     select[3, 0] = select[2, 1] = 1.0
     if preview is not None and preview.steps:
-        measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
-        ahead = torch.as_tensor(preview.channels(exo.z, measured, exo.dt), dtype=dtype).transpose(0, 1)
+        ahead = torch.as_tensor(preview.channels(exo.z, exo.measured_z, exo.dt), dtype=dtype).transpose(0, 1)
         offset = torch.cat([offset, ahead], dim=-1)  # (k, b, 4 + P)
         select = torch.cat([select, torch.zeros(4, preview.steps, dtype=dtype)], dim=1)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
@@ -220,8 +224,7 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
     if not math.isclose(cfg.dt, exo.dt, rel_tol=1e-9):
         raise ValueError(f"controller mpc runs at dt = {cfg.dt} s but the signals are at {exo.dt} s")
     b, k = exo.z.shape
-    measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
-    target = heave_preview(cfg.preview, exo.z, measured, cfg.horizon, exo.dt, cfg.predictor)
+    target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)
     if exo.reference is not None:
         target = target - heave_preview("perfect", exo.reference[..., 0], exo.reference[..., 0], cfg.horizon, exo.dt)
     stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=torch.float64, check_finite=False)
@@ -258,8 +261,7 @@ def run_policy(
 
     ahead = None
     if preview is not None and preview.steps:
-        measured = exo.z if exo.noise is None else exo.z + exo.noise[..., 0]
-        ahead = torch.as_tensor(preview.channels(exo.z, measured, exo.dt))
+        ahead = torch.as_tensor(preview.channels(exo.z, exo.measured_z, exo.dt))
     heave = RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), exo.dt, random_window=False, preview=ahead)
     env = HeaveCompensationEnv(
         heave, cfg, winch,
@@ -355,6 +357,16 @@ def oracle_table(exo: Exogenous, cfg: OracleConfig, winch: WinchParams) -> pd.Da
     pct = [_bound(z[b], cfg, winch, None if ref is None else ref[b], None if dist is None else dist[b])
            for b in range(len(z))]
     return pd.DataFrame({"oracle_pct": pct})
+
+
+def with_oracle(table: pd.DataFrame, exo: Exogenous, cfg: OracleConfig | None, winch: WinchParams) -> pd.DataFrame:
+    """`metrics_table`'s rows with ``oracle_pct`` (`oracle_table`) and ``fraction_of_oracle`` =
+    compensation_pct / oracle_pct; unchanged when cfg is None (the bound disabled)."""
+    if cfg is None:
+        return table
+    table = table.join(oracle_table(exo, cfg, winch))
+    table["fraction_of_oracle"] = table["compensation_pct"] / table["oracle_pct"]
+    return table
 
 
 def psd_table(exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario) -> pd.DataFrame:

@@ -11,13 +11,13 @@ seconds makes the windowed solution equal the one-shot solution (tested).
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import clarabel
 import numpy as np
 import scipy.sparse as sp
 
+from ahc.controllers._checks import check_tuning
 from ahc.optimal.winch_qp import HorizonQP, horizon_qp
 from ahc.winch import WinchParams
 
@@ -34,12 +34,7 @@ class OracleConfig:
     r_u: float = 1e-8
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            v = getattr(self, f.name)
-            ok = v >= 0 if f.name in ("overlap", "r_u") else v > 0
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and ok):
-                raise ValueError(f"oracle.{f.name} = {v!r} is out of range: must be a finite number "
-                                 f"{'>= 0' if f.name in ('overlap', 'r_u') else '> 0'}")
+        check_tuning(self, ("dt", "window", "u_max"), ("overlap", "r_u"), prefix="oracle")
         if self.overlap >= self.window:
             raise ValueError(f"oracle.overlap = {self.overlap} must be smaller than oracle.window = {self.window}")
 

@@ -48,11 +48,6 @@ class HorizonQP:
     def n_var(self) -> int:
         return self.n * (1 + NX)
 
-    def state_slice(self, k: int) -> slice:
-        """Columns of x_k (k = 1..n) in v."""
-        start = self.n + (k - 1) * NX
-        return slice(start, start + NX)
-
     def linear_cost(self, target: np.ndarray) -> np.ndarray:
         """q for a target (N,) = z_winch - r at t_1..t_N [m] (minimise sum (z_w + target)^2)."""
         q = np.zeros(self.n_var)
