@@ -5,9 +5,10 @@
 For B = 1, 64, 1024, 8192 the batched env runs ``--steps`` control steps of 0.1 s (10 winch
 sub-steps each) through the TorchRL ``EnvBase.step`` API with uniform random actions in
 [-u_max, u_max]; heave windows come from a pool of synthetic moderate-sea records (the training
-setting), so resets are cheap and excluded from the timed loop. The baseline steps the same winch
-over 0.1 s with scipy.integrate.solve_ivp (RK45, default tolerances) per step, as the paper's code
-does. The last line is speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
+setting), so resets are cheap and excluded from the timed loop; the env computes its steps with
+its default kernel (numba on CPU), and the B = 8192 figure is repeated with env.kernel=torch.
+The baseline steps the same winch over 0.1 s with scipy.integrate.solve_ivp (RK45, default
+tolerances) per step, as the paper's code does. The last line is speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
 """
 
 from __future__ import annotations
@@ -27,15 +28,15 @@ from ahc.winch import WinchParams
 from ahc.winch.model import continuous_matrices
 
 
-def env_steps_per_s(batch: int, steps: int, heave: RecordedHeave) -> float:
-    env = HeaveCompensationEnv(heave, EnvConfig(), batch_size=batch, seed=0)
+def env_steps_per_s(batch: int, steps: int, heave: RecordedHeave, kernel: str = "auto") -> float:
+    env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel), batch_size=batch, seed=0)
     td = env.reset()
     gen = torch.Generator().manual_seed(0)
     u_max = env.config.u_max
     for i in range(steps + 10):
         if i == 10:  # warm-up done
             t0 = time.perf_counter()
-        td.set("action", (torch.rand(batch, 1, generator=gen) * 2 - 1) * u_max)
+        td.set("action", torch.empty(batch, 1).uniform_(-u_max, u_max, generator=gen))
         td = env.step(td).get("next")
     return batch * steps / (time.perf_counter() - t0)
 
@@ -71,6 +72,9 @@ def main() -> None:
     for b in args.batches:
         rate = env_steps_per_s(b, args.steps, heave)
         print(f"B={b:5d}: {rate:14,.0f} env steps/s  ({rate / baseline:10,.1f} x solve_ivp)")
+    b = args.batches[-1]
+    torch_rate = env_steps_per_s(b, args.steps, heave, kernel="torch")
+    print(f"B={b:5d}, env.kernel=torch: {torch_rate:,.0f} env steps/s ({torch_rate / baseline:,.1f} x solve_ivp)")
     print(f"speedup_vs_solve_ivp={rate / baseline:.0f}")
 
 

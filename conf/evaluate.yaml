@@ -17,12 +17,12 @@ seeds: [0]          # one realisation of sea, noise and disturbance per seed and
 n_substeps: 1       # winch sub-steps per control step
 traces: true        # write traces.rrd (Rerun)
 threads: 2          # torch.set_num_threads
-skip_existing: false
+skip_existing: false  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)
 oracle:             # the optimal bound (oracle_pct, fraction_of_oracle in metrics.csv; docs/optimal.md)
   enabled: true     # about 0.6 s per 1000 s of history
   window: 1000.0    # s per QP
   overlap: 50.0     # s solved but not kept
-  r_u: 1.0e-8       # weight on u_p^2 [m^2], a regulariser  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)
+  r_u: 1.0e-8       # weight on u_p^2 [m^2], a regulariser
 
 hydra:
   run:

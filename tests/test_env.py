@@ -195,7 +195,7 @@ def test_actions_are_clipped_to_u_max_and_nan_is_refused():
     "kwargs,key",
     [({"u_max": 0.0}, "u_max"), ({"dt": -0.1}, "dt"), ({"dt": math.nan}, "dt"),
      ({"episode_steps": 0}, "episode_steps"), ({"initial_state": "random"}, "initial_state"),
-     ({"heave_rate": "central"}, "heave_rate")],
+     ({"heave_rate": "central"}, "heave_rate"), ({"kernel": "cython"}, "kernel")],
 )
 def test_bad_config_names_the_key(kwargs, key):
     with pytest.raises(ValueError, match=f"env.{key}"):
@@ -209,6 +209,38 @@ def test_episode_longer_than_record_and_mismatched_dt_are_refused():
         env.reset()
     with pytest.raises(ValueError, match="dt"):
         HeaveCompensationEnv(RecordedHeave(z, zdot, 0.05), EnvConfig())
+
+
+@pytest.mark.parametrize("dtype,tol", [(torch.float64, 1e-12), (torch.float32, 1e-4)])
+def test_the_compiled_step_equals_the_torch_step(dtype, tol):
+    """env.kernel numba (the CPU default) against torch, with every source, a heave preview, the
+    forward-difference rate, clipped actions and a partial reset (per-env clocks)."""
+    from ahc.signals import OffsetProfile, OffsetReference
+
+    z, zdot = _sine_heave()
+    ahead = torch.stack([torch.roll(z, -j, dims=1) for j in (1, 2, 3)], dim=-1)
+    gen = torch.Generator().manual_seed(0)
+    noise = RecordedSignal(0.01 * torch.randn(3, 400, 2, generator=gen), 0.1, True, "noise")
+    dist = RecordedSignal(0.2 * torch.randn(3, 400, generator=gen), 0.1, True, "disturbance")
+    actions = (torch.rand(60, 4, 1, generator=gen, dtype=dtype) * 2 - 1) * 15
+
+    def run(kernel):
+        cfg = EnvConfig(episode_steps=80, kernel=kernel, heave_rate="forward_difference")
+        env = HeaveCompensationEnv(RecordedHeave(z, zdot, 0.1, True, preview=ahead), cfg, batch_size=4,
+                                   noise=noise, disturbance=dist, dtype=dtype, seed=2,
+                                   reference=OffsetReference(OffsetProfile(0.3, 1.0, 1.0, 2.0), 0.1))
+        td, out = env.reset(), []
+        for k, a in enumerate(actions):
+            if k == 25:
+                td = env.reset(td.set("_reset", torch.tensor([[True], [False], [False], [True]])))
+            td = env.step(td.set("action", a)).get("next")
+            out.append(td.select("observation", "winch_state", "heave", "reference", "time", "reward").clone())
+        return torch.stack(out)
+
+    fast, ref = run("numba"), run("torch")
+    assert fast["observation"].shape == (60, 4, 7)
+    for key in ("observation", "winch_state", "heave", "reference", "time", "reward"):
+        torch.testing.assert_close(fast[key], ref[key], rtol=tol, atol=tol, msg=key)
 
 
 @pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")

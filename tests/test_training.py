@@ -97,10 +97,32 @@ def test_exported_policy_gives_the_actors_actions(tmp_path):
         load_policy(tmp_path)
 
 
+@pytest.mark.parametrize("kind", ["ddpg", "sac"])
+def test_a_bias_free_actor_is_positively_homogeneous(kind):
+    """agent.actor_bias=false: before the tanh, u(s obs) = s u(obs) for s > 0, in the TorchRL actor
+    and in its exported snapshot (whose biases are zeros); with biases it is not."""
+    cfg = AgentConfig(kind=kind, features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), actor_bias=False)
+    agent = make_agent(cfg, 10.0, 2)
+    obs = 1e-3 * torch.randn(64, 4)
+    snapshot = agent.policy()
+
+    def pre_tanh(o):
+        return torch.atanh(snapshot(o) / 10.0)
+
+    torch.testing.assert_close(pre_tanh(3 * obs), 3 * pre_tanh(obs), rtol=1e-4, atol=1e-7)
+    if kind == "ddpg":
+        actions = agent.actor(TensorDict({"observation": obs}, [64]))["action"]
+        torch.testing.assert_close(snapshot(obs), actions, rtol=1e-5, atol=1e-6)
+    biased = make_agent(AgentConfig(kind=kind, features="error", obs_scale=(0.01, 0.01, 0.5, 0.5)), 10.0, 2).policy()
+    assert not torch.allclose(biased(3 * obs), 3 * biased(obs), rtol=1e-2)
+
+
 def test_agent_config_refuses_bad_values_by_name():
     with pytest.raises(ValueError, match=r"agent.kind must be one of \[.ddpg., .td3., .sac.\]"):
         AgentConfig(kind="ppo")
     with pytest.raises(ValueError, match="agent.gamma"):
         AgentConfig(gamma=1.5)
+    with pytest.raises(ValueError, match="agent.actor_bias must be true or false"):
+        AgentConfig(actor_bias="no")
     with pytest.raises(ValueError, match="agent.obs_scale must be 4 finite numbers > 0"):
         make_agent(AgentConfig(obs_scale=(1.0, 0.0, 1.0, 1.0)), 10.0, 1)

@@ -18,6 +18,9 @@ class AgentConfig:
     ou_theta, ou_sigma: Ornstein-Uhlenbeck exploration noise on u_p (DDPG; TD3 uses Gaussian
     noise of std ``expl_sigma``); features: one of FEATURES (a fixed linear map of the observation
     in front of the networks); obs_scale: divide the 4 features by these numbers (1 = none);
+    actor_bias: false drops the actor's biases, so (before its tanh) the policy is positively
+    homogeneous, u(s obs) = s u(obs) for s > 0, as the linear winch's ideal unsaturated law is:
+    what it learns in one sea scales to calmer and rougher ones (docs/training.md);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
 
@@ -34,6 +37,7 @@ class AgentConfig:
     expl_sigma: float = 0.1
     features: str = "paper"
     obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
+    actor_bias: bool = True
     policy_noise: float = 0.2
     noise_clip: float = 0.5
     policy_delay: int = 2
@@ -45,6 +49,8 @@ class AgentConfig:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
         if self.features not in FEATURES:
             raise ValueError(f"agent.features must be one of {list(FEATURES)}, got {self.features!r}")
+        if not isinstance(self.actor_bias, bool):
+            raise ValueError(f"agent.actor_bias must be true or false, got {self.actor_bias!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
         for key in ("actor_lr", "critic_lr", "tau", "gamma", "ou_theta", "ou_sigma", "expl_sigma",
                     "policy_noise", "noise_clip", "alpha_init", "alpha_lr"):

@@ -74,11 +74,13 @@ class TwoBranchCritic(nn.Module):
 
 
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-               n_obs: int = 4, features: str = "paper"):
-    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
+               n_obs: int = 4, features: str = "paper", bias: bool = True):
+    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP, with or without biases) -> ``action``
+    (TanhModule, [-u_max, u_max])."""
     net = nn.Sequential(
         ObservationScale(obs_scale, n_obs, features),
-        MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU),
+        MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU,
+            layer_kwargs={"bias": bias}, bias_last_layer=bias),
     )
     return TensorDictSequential(
         TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
@@ -87,12 +89,13 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
 
 
 def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-                   n_obs: int = 4, features: str = "paper"):
+                   n_obs: int = 4, features: str = "paper", bias: bool = True):
     """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
     on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
     net = nn.Sequential(
         ObservationScale(obs_scale, n_obs, features),
-        MLP(in_features=n_obs, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU),
+        MLP(in_features=n_obs, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU,
+            layer_kwargs={"bias": bias}, bias_last_layer=bias),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
     return ProbabilisticActor(
@@ -128,7 +131,8 @@ class DeterministicPolicy(nn.Module):
     def from_actor(cls, actor: TensorDictSequential, u_max: float) -> "DeterministicPolicy":
         net = actor[0].module
         linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
-        weights, biases = [m.weight for m in linears], [m.bias for m in linears]
+        weights = [m.weight for m in linears]
+        biases = [m.weight.new_zeros(len(m.weight)) if m.bias is None else m.bias for m in linears]
         weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
         weights[0] = weights[0] @ net[0].input_matrix().T  # the feature map folded into the first layer
         return cls(weights, biases, u_max)

@@ -27,6 +27,7 @@ from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 
 INITIAL_STATES = ("paper", "zero", "equilibrium")
 HEAVE_RATES = ("analytic", "forward_difference")
+KERNELS = ("auto", "numba", "torch")
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,10 @@ class EnvConfig:
     initial_state: 'paper' (x_p ~ U(-1,1), dp ~ U(-1e6,1e6) Pa, zdot_w ~ U(-0.1,0.1) m/s,
     z_w ~ U(0,1) m), 'zero' (the paper's code; the payload first sags a few mm under gravity) or
     'equilibrium' (at rest, dp = the payload's holding pressure); heave_rate: 'analytic' (the true rate at t_k) or
-    'forward_difference' ((z[k+1]-z[k])/dt as the paper's code observed: half a step of future).
+    'forward_difference' ((z[k+1]-z[k])/dt as the paper's code observed: half a step of future);
+    kernel: how a step is computed, 'numba' (one compiled loop, CPU only; ahc.envs.fused_step),
+    'torch' (batched tensor operations, any device) or 'auto' (numba on CPU, else torch); the two
+    agree to rounding (tested).
     """
 
     dt: float = 0.1
@@ -47,6 +51,7 @@ class EnvConfig:
     episode_steps: int = 3000
     initial_state: str = "paper"
     heave_rate: str = "analytic"
+    kernel: str = "auto"
 
     def __post_init__(self) -> None:
         for key in ("dt", "u_max"):
@@ -63,6 +68,8 @@ class EnvConfig:
             )
         if self.heave_rate not in HEAVE_RATES:
             raise ValueError(f"env.heave_rate must be one of {HEAVE_RATES}, got {self.heave_rate!r}")
+        if self.kernel not in KERNELS:
+            raise ValueError(f"env.kernel must be one of {KERNELS}, got {self.kernel!r}")
 
 
 @dataclass
@@ -123,6 +130,18 @@ class HeaveCompensationEnv(EnvBase):
         self.stepper = WinchStepper(
             winch, config.dt, config.n_substeps, dtype=dtype, device=self.device, check_finite=False
         )
+        on_cpu = self.device is None or self.device.type == "cpu"
+        if config.kernel == "numba" and not on_cpu:
+            raise ValueError(f"env.kernel = 'numba' runs on CPU only, the env's device is {self.device}")
+        self._numba = None
+        if config.kernel != "torch" and on_cpu:
+            from ahc.envs import fused_step
+            from ahc.envs.reward import REWARD_THRESHOLD, reward_coefficients
+
+            real = torch.empty((), dtype=dtype).numpy().dtype.type  # the kernel's scalars in the env's dtype
+            maps = [t.numpy() for t in self.stepper.held_maps()]
+            self._numba = (fused_step.env_step, maps, *map(real, (winch.x_p_max, config.u_max, config.dt)),
+                           real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)])
         self.rng = torch.Generator()
         self.n_preview = int(getattr(heave, "preview_channels", 0))
         self._make_specs(batch_size)
@@ -142,6 +161,7 @@ class HeaveCompensationEnv(EnvBase):
         self._preview = None if not self.n_preview else torch.zeros(
             self._n_heave, self.n_preview, b, dtype=dtype, device=dev)
         self._no_ref = torch.zeros(2, b, dtype=dtype, device=dev)
+        self._none = torch.zeros(0, b, dtype=dtype, device=dev).numpy() if self._numba else None  # absent source
         self.set_seed(secrets.randbits(32) if seed is None else seed)  # leaves torch's global RNG alone
 
     # -- specs ---------------------------------------------------------------------------------
@@ -180,15 +200,13 @@ class HeaveCompensationEnv(EnvBase):
         u = tensordict.get("action").reshape(-1).to(self.dtype)
         if not math.isfinite(u.sum().item()):  # one reduction: NaN or inf anywhere
             raise ValueError("action contains NaN or inf")
-        u = u.clamp(-self.config.u_max, self.config.u_max)
         k_max = self._now.common_k if self._now.common_k is not None else int(self._now.k.max())
         if k_max >= self.config.episode_steps:
             raise RuntimeError(
                 f"an episode ended after env.episode_steps = {self.config.episode_steps} steps: "
                 "reset the env (or the finished envs through '_reset') before stepping on"
             )
-        d = None if self._dist is None else self._history(self._dist)[0]
-        self._now.x = self.stepper.step(self._now.x, u, d)
+        d, x = None if self._dist is None else self._history(self._dist), self._now.x
         if self._now.common_k is None:
             self._now.k += 1
             truncated = (self._now.k >= self.config.episode_steps)[:, None]
@@ -198,12 +216,55 @@ class HeaveCompensationEnv(EnvBase):
                 (self.batch_size[0], 1), self._now.common_k >= self.config.episode_steps, device=self.device
             )
         heave = self._history(self._heave)
+        if self._numba is not None:
+            return self._step_numba(x, u, d, heave, truncated)
+        u = u.clamp(-self.config.u_max, self.config.u_max)
+        self._now.x = self.stepper.step(x, u, None if d is None else d[0])
         out = self._observe(truncated, heave)
         x, ref = self._now.x, out.get("reference").T
         out.set("reward", compensation_reward(x[:, 3] + heave[0] - ref[0], x[:, 2] + heave[1] - ref[1])[:, None])
         return out
 
+    def _step_proc_data(self, next_tensordict_out: TensorDictBase) -> TensorDictBase:
+        """EnvBase's version reshapes the reward and fills missing done keys: ``_step`` already returns
+        the reward and all three done flags in their specs' shapes, so only its type checks remain,
+        when ``run_type_checks`` asks for them (about a fifth of a small batch's step time)."""
+        return super()._step_proc_data(next_tensordict_out) if self.run_type_checks else next_tensordict_out
+
     # -- internals -----------------------------------------------------------------------------
+    def _step_numba(self, x: torch.Tensor, u: torch.Tensor, d: torch.Tensor | None, heave: torch.Tensor,
+                    truncated: torch.Tensor) -> TensorDict:
+        """The step from states x (B, 4) under u (B,) by the compiled kernel; the envs' clocks have
+        already advanced, so the sources' current samples are those at the step's end."""
+        kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes) = self._numba
+        b, f = self.batch_size[0], self.dtype
+
+        def now(buffer: torch.Tensor | None, ahead: int = 0):  # (channels, B) numpy view, or the empty stand-in
+            return self._none if buffer is None else self._history(buffer, ahead).numpy()
+
+        ahead = now(self._heave, 1)[:1] if self.config.heave_rate == "forward_difference" else self._none
+        ref = self._no_ref if self._ref is None else self._history(self._ref)
+        x_out, obs = torch.empty(4, b, dtype=f), torch.empty(4 + self.n_preview, b, dtype=f)
+        reward = torch.empty(b, 1, dtype=f)
+        held_d = self._none if d is None else d.numpy()  # read before the clocks advanced: held over the step
+        kernel(x.T.contiguous().numpy(), u.contiguous().numpy(), pg, w_x, w_p, w_d, c, lim, u_max, held_d,
+               heave.numpy(), ahead, now(self._noise), now(self._ref), now(self._preview), dt, threshold, slopes,
+               offsets, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
+        self._now.x = x_out.T
+        return TensorDict(
+            {"observation": obs.T, "winch_state": self._now.x, "heave": heave.T, "time": self._time(),
+             "reference": ref.T, "done": truncated, "terminated": torch.zeros_like(truncated),
+             "truncated": truncated, "reward": reward},
+            batch_size=self.batch_size, device=self.device,
+        )
+
+    def _time(self) -> torch.Tensor:
+        """(B, 1) each env's current time [s]."""
+        if self._now.common_k is not None:
+            return torch.full((self.batch_size[0], 1), self._now.common_k * self.config.dt, dtype=self.dtype,
+                              device=self.device)
+        return (self._now.k[:, None] * self.config.dt).to(self.dtype)
+
     def _reset_envs(self, ids: torch.Tensor) -> None:
         n, gen, dev = len(ids), self.rng, self.device
         z, zdot, *preview = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
@@ -260,21 +321,16 @@ class HeaveCompensationEnv(EnvBase):
         ref = self._no_ref if self._ref is None else self._history(self._ref)
         if self._ref is not None:
             z_w, zdot_w = z_w - ref[0], zdot_w - ref[1]
-        b, f = self.batch_size[0], self.dtype
         measured = torch.stack([z_w, zdot_w, heave[0], rate_obs])
         if self._preview is not None:
             measured = torch.cat([measured, self._history(self._preview)])
-        if self._now.common_k is not None:
-            time = torch.full((b, 1), self._now.common_k * self.config.dt, dtype=f, device=self.device)
-        else:
-            time = (self._now.k[:, None] * self.config.dt).to(f)
         return TensorDict(
             {
                 # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1
                 "observation": measured.T,
                 "winch_state": self._now.x,
                 "heave": heave.T,
-                "time": time,
+                "time": self._time(),
                 "reference": ref.T,
                 "done": truncated,
                 "terminated": torch.zeros_like(truncated),

@@ -14,7 +14,9 @@ _OFFSETS = ((1.0,), (0.0,))
 
 
 @functools.lru_cache(maxsize=8)
-def _affine(dtype: torch.dtype, device: torch.device) -> tuple[torch.Tensor, torch.Tensor]:
+def reward_coefficients(dtype: torch.dtype, device: torch.device | str = "cpu") -> tuple[torch.Tensor, torch.Tensor]:
+    """Eq. (26) as offsets (2, 1) and slopes (2, 2) of its two branches: row 0 for e <= 0.05 m, row 1 above;
+    r = offsets[i] + slopes[i] @ [e, edot]."""
     kw = dict(dtype=dtype, device=device)
     return torch.tensor(_OFFSETS, **kw), torch.tensor(_SLOPES, **kw)
 
@@ -23,5 +25,5 @@ def compensation_reward(compensated: torch.Tensor, compensated_rate: torch.Tenso
     """r = 1 - 20 e - edot if e <= 0.05 m, else -10 e - 2 edot; e = |z_w + z_winch| [m],
     edot = |zdot_w + zdot_winch| [m/s]. Any shape; evaluated in a handful of batched ops."""
     err = torch.stack([compensated.reshape(-1), compensated_rate.reshape(-1)]).abs_()  # (2, N)
-    branches = torch.addmm(*_affine(err.dtype, err.device), err)
+    branches = torch.addmm(*reward_coefficients(err.dtype, err.device), err)
     return torch.where(err[0] <= REWARD_THRESHOLD, branches[0], branches[1]).reshape(compensated.shape)

@@ -127,6 +127,13 @@ class WinchStepper:
             "gravity_accel": float(self.params.gravity_accel), "x_p_max": self._lim, "h": self.h,
         }
 
+    def held_maps(self) -> tuple[Tensor, Tensor, Tensor, Tensor, Tensor]:
+        """The step for u and d held over dt as feature-major tensors (the stepper's dtype/device):
+        (PG (n, 2), W_x (4, 4), W_p (4, n), W_d (4, 1), c (4, 1)), with the swash after sub-step j
+        p_j = clamp(PG[j, 0] clamp(x_p) + PG[j, 1] u, +-x_p_max) and x' = c + W_x x + W_p p + W_d d."""
+        W_x, W_p, W_d, c = self._maps[False][1]
+        return self._PG, W_x, W_p, W_d, c
+
     @property
     def dt(self) -> float:
         """Control step [s]."""

@@ -1,7 +1,8 @@
 # DDPG as in the paper's section 4: networks (critic: paper | paper_code), Adam learning rates,
 # soft target rate tau, discount gamma, batch, replay size, Ornstein-Uhlenbeck exploration on u_p;
 # features: paper (the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] as it is) or error
-# (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none).
+# (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none);
+# actor_bias: false gives a bias-free (positively homogeneous) actor.
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -15,6 +16,7 @@ ou_sigma: 0.0005
 expl_sigma: 0.1
 features: paper
 obs_scale: [1.0, 1.0, 1.0, 1.0]
+actor_bias: true
 policy_noise: 0.2
 noise_clip: 0.5
 policy_delay: 2

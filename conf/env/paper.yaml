@@ -3,9 +3,11 @@
 # initial_state: paper (the uniform ranges of section 4) | zero (the paper's code) | equilibrium
 # (at rest with the holding pressure). heave_rate: analytic (the true rate at t_k, default) |
 # forward_difference (as the paper's code observed it: half a step of future).
+# kernel: auto (numba on CPU, else torch) | numba (one compiled loop per step, CPU) | torch.
 dt: 0.1
 n_substeps: 10
 u_max: 10.0
 episode_steps: 3000
 initial_state: paper
 heave_rate: analytic
+kernel: auto
