@@ -86,10 +86,12 @@ def test_agent_groups_build_the_documented_variants():
     from ahc.apps.train import build_agent_config
 
     with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
-        names = ("ddpg", "ddpg_scaled", "ddpg_paper_code", "td3", "sac")
+        names = ("ddpg", "ddpg_scaled", "ddpg_error", "ddpg_paper_code", "td3", "sac")
         cfgs = {a: compose(config_name="train", overrides=[f"agent={a}"]).agent for a in names}
     assert build_agent_config(cfgs["ddpg"]) == AgentConfig()
     paper_code = build_agent_config(cfgs["ddpg_paper_code"])
     assert (paper_code.kind, paper_code.critic, paper_code.tau) == ("ddpg", "paper_code", 0.001)
     assert build_agent_config(cfgs["td3"]).kind == "td3" and build_agent_config(cfgs["sac"]).kind == "sac"
     assert build_agent_config(cfgs["ddpg_scaled"]).obs_scale == (0.05,) * 4
+    shipped = build_agent_config(cfgs["ddpg_error"])
+    assert (shipped.kind, shipped.features, shipped.gamma, shipped.actor_bias) == ("ddpg", "error", 0.95, False)

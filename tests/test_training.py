@@ -124,5 +124,13 @@ def test_agent_config_refuses_bad_values_by_name():
         AgentConfig(gamma=1.5)
     with pytest.raises(ValueError, match="agent.actor_bias must be true or false"):
         AgentConfig(actor_bias="no")
+    with pytest.raises(ValueError, match="agent.actor_out_init must be null or a finite number > 0"):
+        AgentConfig(actor_out_init=0.0)
+
+
+def test_actor_out_init_sets_the_output_layers_range():
+    layer = make_agent(AgentConfig(actor_out_init=3e-3), 10.0, 1).actor[0].module[1][-1]
+    assert layer.weight.abs().max() <= 3e-3 and layer.bias.abs().max() <= 3e-3
+    assert make_agent(AgentConfig(), 10.0, 1).actor[0].module[1][-1].weight.abs().max() > 3e-3  # PyTorch's default
     with pytest.raises(ValueError, match="agent.obs_scale must be 4 finite numbers > 0"):
         make_agent(AgentConfig(obs_scale=(1.0, 0.0, 1.0, 1.0)), 10.0, 1)

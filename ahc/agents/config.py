@@ -21,6 +21,8 @@ class AgentConfig:
     actor_bias: false drops the actor's biases, so (before its tanh) the policy is positively
     homogeneous, u(s obs) = s u(obs) for s > 0, as the linear winch's ideal unsaturated law is:
     what it learns in one sea scales to calmer and rougher ones (docs/training.md);
+    actor_out_init: the actor's output layer starts uniform in +-this (DDPG's 3e-3, Lillicrap et al.
+    2016), so that the tanh starts unsaturated; null: PyTorch's default initialisation;
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
 
@@ -38,6 +40,7 @@ class AgentConfig:
     features: str = "paper"
     obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
     actor_bias: bool = True
+    actor_out_init: float | None = None
     policy_noise: float = 0.2
     noise_clip: float = 0.5
     policy_delay: int = 2
@@ -49,6 +52,9 @@ class AgentConfig:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
         if self.features not in FEATURES:
             raise ValueError(f"agent.features must be one of {list(FEATURES)}, got {self.features!r}")
+        v = self.actor_out_init
+        if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")
         if not isinstance(self.actor_bias, bool):
             raise ValueError(f"agent.actor_bias must be true or false, got {self.actor_bias!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))

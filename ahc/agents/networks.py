@@ -73,15 +73,20 @@ class TwoBranchCritic(nn.Module):
         return self.joint(torch.cat([s, a], dim=-1))
 
 
+def _actor_mlp(n_obs: int, n_out: int, hidden: Sequence[int], bias: bool, out_init: float | None) -> MLP:
+    """The actor's ReLU MLP, with or without biases; its output layer uniform in +-out_init if given."""
+    mlp = MLP(in_features=n_obs, out_features=n_out, num_cells=list(hidden), activation_class=nn.ReLU,
+              layer_kwargs={"bias": bias}, bias_last_layer=bias)
+    if out_init is not None:
+        for p in mlp[-1].parameters():
+            nn.init.uniform_(p, -out_init, out_init)
+    return mlp
+
+
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-               n_obs: int = 4, features: str = "paper", bias: bool = True):
-    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP, with or without biases) -> ``action``
-    (TanhModule, [-u_max, u_max])."""
-    net = nn.Sequential(
-        ObservationScale(obs_scale, n_obs, features),
-        MLP(in_features=n_obs, out_features=1, num_cells=list(hidden), activation_class=nn.ReLU,
-            layer_kwargs={"bias": bias}, bias_last_layer=bias),
-    )
+               n_obs: int = 4, features: str = "paper", bias: bool = True, out_init: float | None = None):
+    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
+    net = nn.Sequential(ObservationScale(obs_scale, n_obs, features), _actor_mlp(n_obs, 1, hidden, bias, out_init))
     return TensorDictSequential(
         TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
         TanhModule(in_keys=["param"], out_keys=["action"], low=-u_max, high=u_max),
@@ -89,13 +94,12 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
 
 
 def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-                   n_obs: int = 4, features: str = "paper", bias: bool = True):
+                   n_obs: int = 4, features: str = "paper", bias: bool = True, out_init: float | None = None):
     """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
     on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
     net = nn.Sequential(
         ObservationScale(obs_scale, n_obs, features),
-        MLP(in_features=n_obs, out_features=2, num_cells=list(hidden), activation_class=nn.ReLU,
-            layer_kwargs={"bias": bias}, bias_last_layer=bias),
+        _actor_mlp(n_obs, 2, hidden, bias, out_init),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
     return ProbabilisticActor(

@@ -64,7 +64,8 @@ def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "c
     """The agent of ``cfg`` for observations of n_obs features (4, plus a heave preview's)."""
     spec = Bounded(-u_max, u_max, shape=(1,))
     make = make_sac_actor if cfg.kind == "sac" else make_actor
-    actor = make(u_max, cfg.obs_scale, n_obs=n_obs, features=cfg.features, bias=cfg.actor_bias)
+    actor = make(u_max, cfg.obs_scale, n_obs=n_obs, features=cfg.features, bias=cfg.actor_bias,
+                 out_init=cfg.actor_out_init)
     critic = make_critic(cfg.critic, u_max, cfg.obs_scale, n_obs, cfg.features)
     alpha_optim = None
     if cfg.kind == "sac":  # the actor samples its own exploration

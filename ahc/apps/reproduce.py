@@ -21,12 +21,12 @@ from pathlib import Path
 CASES = "compensation,offset_tracking,disturbance_rejection,noise_low,noise_high"
 PRESETS = {
     "full": {
-        "train": ["agent=ddpg_scaled", "train.total_frames=60000", "train.eval_every=5000",
+        "train": ["agent=ddpg_error", "train.total_frames=60000", "train.eval_every=5000",
                   "train.checkpoint_every=20000"],
         "evaluate": ["waves.duration=10000", "seeds=[0]"],
     },
     "quick": {
-        "train": ["agent=ddpg_scaled", "train.total_frames=4000", "train.envs=4", "train.frames_per_batch=400",
+        "train": ["agent=ddpg_error", "train.total_frames=4000", "train.envs=4", "train.frames_per_batch=400",
                   "train.init_random_frames=400", "train.eval_every=2000", "train.checkpoint_every=4000",
                   "validation.duration=200", "final.duration=500", "env.episode_steps=500"],
         "evaluate": ["waves.duration=500", "seeds=[0]", "traces=false"],

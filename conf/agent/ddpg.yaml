@@ -2,7 +2,8 @@
 # soft target rate tau, discount gamma, batch, replay size, Ornstein-Uhlenbeck exploration on u_p;
 # features: paper (the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] as it is) or error
 # (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none);
-# actor_bias: false gives a bias-free (positively homogeneous) actor.
+# actor_bias: false gives a bias-free (positively homogeneous) actor; actor_out_init: the output layer's
+# initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default).
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -17,6 +18,7 @@ expl_sigma: 0.1
 features: paper
 obs_scale: [1.0, 1.0, 1.0, 1.0]
 actor_bias: true
+actor_out_init: null
 policy_noise: 0.2
 noise_clip: 0.5
 policy_delay: 2

@@ -9,3 +9,4 @@ features: error
 obs_scale: [0.01, 0.01, 0.5, 0.5]
 gamma: 0.95
 actor_bias: false
+actor_out_init: 3.0e-3  # the tanh starts unsaturated (a saturated one has no gradient to leave by)
