@@ -51,23 +51,27 @@ env:
   episode_steps: 3000
   initial_state: paper
   heave_rate: analytic
+  kernel: auto
 agent:
   kind: ddpg
   critic: paper
   actor_lr: 0.001
   critic_lr: 0.002
   tau: 0.005
-  gamma: 0.998
+  gamma: 0.95
   batch_size: 128
   buffer_size: 50000
   ou_theta: 0.15
   ou_sigma: 0.0005
   expl_sigma: 0.1
+  features: error
   obs_scale:
-  - 0.05
-  - 0.05
-  - 0.05
-  - 0.05
+  - 0.01
+  - 0.01
+  - 0.5
+  - 0.5
+  actor_bias: false
+  actor_out_init: 0.003
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
@@ -77,6 +81,10 @@ noise:
   kind: none
 disturbance:
   kind: none
+preview:
+  steps: 0
+  stride: 1
+  kind: perfect
 seed: 0
 threads: 1
 progress: false
@@ -102,3 +110,8 @@ final:
   seeds:
   - 2000
   - 2001
+oracle:
+  enabled: true
+  window: 1000.0
+  overlap: 50.0
+  r_u: 1.0e-08
