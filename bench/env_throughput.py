@@ -8,7 +8,8 @@ sub-steps each) through the TorchRL ``EnvBase.step`` API with uniform random act
 setting), so resets are cheap and excluded from the timed loop; the env computes its steps with
 its default kernel (numba on CPU), and the B = 8192 figure is repeated with env.kernel=torch.
 The baseline steps the same winch over 0.1 s with scipy.integrate.solve_ivp (RK45, default
-tolerances) per step, as the paper's code does. The last line is speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
+tolerances) per step, as the paper's code does. The last line is
+speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
 """
 
 from __future__ import annotations

@@ -1,10 +1,12 @@
 """Benchmark: training speed of our DDPG (`ahc.agents.training.Trainer`) against Stable-Baselines3's DDPG.
 
-    .venv/bin/python bench/train_speed.py [--minutes 3] [--seed 0] [--trainers ours,sb3]
+    .venv/bin/python bench/train_speed.py [--minutes 3] [--seed 0] [--trainers ours,sb3] [--agent ddpg]
 
 Each trainer gets ``--minutes`` of training wall time (one torch thread) on the paper's moderate-sea
 training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
-(AgentConfig() defaults, one gradient update per env step, 2000 uniform random steps first). Every
+(AgentConfig() defaults, one gradient update per env step, 2000 uniform random steps first); ours
+can take another entry of the ``agent`` config group instead (``--agent ddpg_error``, the shipped
+policy's setting), SB3 always has the paper's. Every
 ``--eval-every`` s of training time the deterministic policy runs on the same held-out history
 (moderate sea, seed 1000, 1000 s at dt 0.1 s: the moderate history of ``ahc-train``'s validation)
 through `ahc.evaluation.harness.run_actor`; the clock is paused while it does, so all times below
@@ -129,10 +131,20 @@ def pool(seed: int, cfg: TrainConfig, env_cfg: EnvConfig) -> RecordedHeave:
                                     torch.Generator().manual_seed(seed), random_window=True)
 
 
+def agent_config(name: str) -> AgentConfig:
+    """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml) as an AgentConfig."""
+    from hydra import compose, initialize_config_module
+
+    from ahc.apps.train import build_agent_config
+
+    with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
+        return build_agent_config(compose(config_name="train", overrides=[f"agent={name}"]).agent)
+
+
 def train_ours(args, exo: Exogenous) -> Clock:
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
-    agent_cfg, env_cfg = AgentConfig(), EnvConfig()
+    agent_cfg, env_cfg = agent_config(args.agent), EnvConfig()
     cfg = TrainConfig(total_frames=NEVER, eval_every=NEVER, checkpoint_every=NEVER, utd_ratio=1.0)
     agent = make_agent(agent_cfg, env_cfg.u_max, cfg.envs)
     with tempfile.TemporaryDirectory() as out:
@@ -199,6 +211,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-every", type=float, default=30.0, help="training time between evaluations [s]")
     parser.add_argument("--trainers", default="ours,sb3", help="comma-separated: ours, sb3")
+    parser.add_argument("--agent", default="ddpg", help="our agent: an entry of conf/agent (ddpg: the paper's)")
     parser.add_argument("--sb3-qf", default="96,512", type=lambda s: [int(v) for v in s.split(",")],
                         help="SB3 critic hidden layers (see the module docstring)")
     args = parser.parse_args()
@@ -211,7 +224,7 @@ def main() -> None:
             print("stable_baselines3 is not installed: SB3 skipped")
             trainers.remove("sb3")
     exo = held_out()
-    names = {"ours": "ahc Trainer (TorchRL)", "sb3": f"SB3 DDPG (qf={args.sb3_qf})"}
+    names = {"ours": f"ahc Trainer ({args.agent})", "sb3": f"SB3 DDPG (qf={args.sb3_qf})"}
     results = {}
     for name in ("ours", "sb3"):
         if name not in trainers:
