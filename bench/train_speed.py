@@ -30,6 +30,8 @@ Where the two differ:
 - data: ours collects 800 steps from 8 winches between update blocks; SB3 alternates 1 step, 1 update.
 Both bootstrap through truncation (episodes only truncate) and use the MSE critic loss.
 
+The optimal bound of the held-out history (`ahc.optimal.oracle`, what any controller without
+preview can at most approach) is printed first: 98.28 % (the 1000 s from rest weigh the start-up).
 Prints per trainer the held-out compensation over training time, then a summary (training wall
 time, env steps, gradient updates, updates/s, minutes to reach 98.5 %). Last line:
 ``minutes_to_98_5=<minutes or nan>`` for our trainer (absent when ours is not run).
@@ -49,7 +51,9 @@ from ahc.agents import AgentConfig, make_agent
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import build_heave_model
 from ahc.envs import EnvConfig, RecordedHeave
-from ahc.evaluation.harness import Exogenous, Scenario, exogenous, metrics_table, run_actor, signals, synthetic_heave
+from ahc.evaluation.harness import (Exogenous, Scenario, exogenous, metrics_table, oracle_table, run_actor, signals,
+                                    synthetic_heave)
+from ahc.optimal.oracle import OracleConfig
 from ahc.ocean.spectra import PAPER_SEA_STATES
 from ahc.winch import WinchParams
 
@@ -224,6 +228,8 @@ def main() -> None:
             print("stable_baselines3 is not installed: SB3 skipped")
             trainers.remove("sb3")
     exo = held_out()
+    bound = float(oracle_table(exo, OracleConfig(dt=exo.dt), WinchParams())["oracle_pct"].iloc[0])
+    print(f"held-out moderate history: optimal bound {bound:.3f} %")
     names = {"ours": f"ahc Trainer ({args.agent})", "sb3": f"SB3 DDPG (qf={args.sb3_qf})"}
     results = {}
     for name in ("ours", "sb3"):
