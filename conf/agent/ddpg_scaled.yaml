@@ -1,5 +1,5 @@
-# The paper's DDPG with the observation divided by 0.05 (m, m/s): the setting of the shipped policy,
-# which learns and generalises to the other sea states much better than the unscaled default.
+# The paper's DDPG with the observation divided by 0.05 (m, m/s): the setting of the policy shipped until
+# session 4 (now agent=ddpg_error); it learns and generalises much better than the unscaled default.
 defaults:
   - ddpg
   - _self_
