@@ -237,19 +237,20 @@ class HeaveCompensationEnv(EnvBase):
         """The step from states x (B, 4) under u (B,) by the compiled kernel; the envs' clocks have
         already advanced, so the sources' current samples are those at the step's end."""
         kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes) = self._numba
-        b, f = self.batch_size[0], self.dtype
+        b, f, none = self.batch_size[0], self.dtype, self._none
 
-        def now(buffer: torch.Tensor | None, ahead: int = 0):  # (channels, B) numpy view, or the empty stand-in
-            return self._none if buffer is None else self._history(buffer, ahead).numpy()
+        def now(buffer: torch.Tensor | None):  # (channels, B) numpy view of the current samples, or the stand-in
+            return none if buffer is None else self._history(buffer).numpy()
 
-        ahead = now(self._heave, 1)[:1] if self.config.heave_rate == "forward_difference" else self._none
+        forward = self.config.heave_rate == "forward_difference"
+        ahead = self._history(self._heave, ahead=1)[:1].numpy() if forward else none
         ref = self._no_ref if self._ref is None else self._history(self._ref)
         x_out, obs = torch.empty(4, b, dtype=f), torch.empty(4 + self.n_preview, b, dtype=f)
         reward = torch.empty(b, 1, dtype=f)
-        held_d = self._none if d is None else d.numpy()  # read before the clocks advanced: held over the step
+        held_d = none if d is None else d.numpy()  # read before the clocks advanced: held over the step
         kernel(x.T.contiguous().numpy(), u.contiguous().numpy(), pg, w_x, w_p, w_d, c, lim, u_max, held_d,
-               heave.numpy(), ahead, now(self._noise), now(self._ref), now(self._preview), dt, threshold, slopes,
-               offsets, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
+               heave.numpy(), ahead, now(self._noise), none if self._ref is None else ref.numpy(),
+               now(self._preview), dt, threshold, slopes, offsets, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
         self._now.x = x_out.T
         return TensorDict(
             {"observation": obs.T, "winch_state": self._now.x, "heave": heave.T, "time": self._time(),
