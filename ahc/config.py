@@ -135,15 +135,18 @@ def build_preview(node: Mapping | None) -> PreviewConfig:
     return build(PreviewConfig, {**values, "predictor": predictor}, "preview")
 
 
-def build_oracle(node: Mapping | None, dt: float, u_max: float) -> OracleConfig | None:
+def build_oracle(node: Mapping | None, dt: float, u_max: float, settle_s: float = 0.0) -> OracleConfig | None:
     """The bound of the ``oracle`` keys (``enabled`` and `OracleConfig`'s window, overlap, r_u; absent:
-    the defaults) on the record grid dt [s] with the controller's u_max, or None when disabled."""
+    the defaults) on the record grid dt [s] with the controller's u_max, scored from settle_s [s] on (as
+    the controller), or None when disabled."""
     values = to_dict(node or {})
     enabled = values.pop("enabled", True)
     if not isinstance(enabled, bool):
         raise ValueError(f"oracle.enabled must be true or false, got {enabled!r}")
     refuse_unknown(values, ("window", "overlap", "r_u"), "oracle")
-    return build(OracleConfig, {**values, "dt": dt, "u_max": u_max}, "oracle") if enabled else None
+    if not enabled:
+        return None
+    return build(OracleConfig, {**values, "dt": dt, "u_max": u_max, "settle": settle_s}, "oracle")
 
 
 def build_scenario(node: Mapping) -> Scenario:

@@ -69,11 +69,11 @@ def held_out(seed: int = 1000, duration: float = 1000.0, dt: float = 0.1) -> Exo
     return exogenous(seas[i:i + 1], seeds[i:i + 1], z[i:i + 1], zdot[i:i + 1], dt, dt)
 
 
-def compensation_pct(actor: torch.nn.Module, exo: Exogenous, env_cfg: EnvConfig) -> float:
-    """Held-out compensation [%] of a module observation (B, 4) -> u_p (B, 1)."""
+def compensation_pct(actor: torch.nn.Module, exo: Exogenous, env_cfg: EnvConfig, settle_s: float) -> float:
+    """Held-out compensation [%] from settle_s [s] on of a module observation (B, 4) -> u_p (B, 1)."""
     winch = WinchParams()
     rollout = run_actor(actor, exo, winch, env_cfg.n_substeps, env_cfg.u_max)
-    table = metrics_table(exo, signals(exo, rollout), "bench", Scenario(), winch, env_cfg.u_max)
+    table = metrics_table(exo, signals(exo, rollout), "bench", Scenario(), winch, env_cfg.u_max, settle_s)
     return float(table["compensation_pct"].iloc[0])
 
 
@@ -84,8 +84,8 @@ class Clock:
     ``rows``: (training s, env steps, updates, held-out compensation %).
     """
 
-    def __init__(self, budget_s, every_s, exo, env_cfg, actor, counters):
-        self.budget_s, self.every_s, self.exo, self.env_cfg = budget_s, every_s, exo, env_cfg
+    def __init__(self, budget_s, every_s, exo, env_cfg, actor, counters, settle_s):
+        self.budget_s, self.every_s, self.exo, self.env_cfg, self.settle_s = budget_s, every_s, exo, env_cfg, settle_s
         self.actor, self.counters = actor, counters
         self.rows, self.eval_s, self.last, self.t0 = [], 0.0, 0.0, None
 
@@ -101,7 +101,7 @@ class Clock:
         done = t >= self.budget_s
         if done or t - self.last >= self.every_s:
             e0 = time.perf_counter()
-            pct = compensation_pct(self.actor(), self.exo, self.env_cfg)
+            pct = compensation_pct(self.actor(), self.exo, self.env_cfg, self.settle_s)
             self.eval_s += time.perf_counter() - e0
             self.rows.append((t, *self.counters(), pct))
             self.last = t
@@ -154,7 +154,7 @@ def train_ours(args, exo: Exogenous) -> Clock:
     with tempfile.TemporaryDirectory() as out:
         trainer = Trainer(agent, cfg, env_cfg, WinchParams(), pool(args.seed, cfg, env_cfg), exo, out, args.seed)
         clock = Clock(args.minutes * 60, args.eval_every, exo, env_cfg, agent.policy,
-                      lambda: (trainer.state.frames, trainer.state.updates))
+                      lambda: (trainer.state.frames, trainer.state.updates), args.settle_s)
         trainer.checkpointer = _ClockHook(trainer.checkpointer, clock)
         clock.start()
         try:
@@ -194,7 +194,8 @@ def train_sb3(args, exo: Exogenous) -> Clock:
         policy_kwargs=dict(net_arch=dict(pi=[256, 256], qf=args.sb3_qf)), seed=args.seed, device="cpu",
     )
     clock = Clock(args.minutes * 60, args.eval_every, exo, env_cfg,
-                  lambda: _SB3Actor(model.policy.actor, u_max), lambda: (model.num_timesteps, model._n_updates))
+                  lambda: _SB3Actor(model.policy.actor, u_max), lambda: (model.num_timesteps, model._n_updates),
+                  args.settle_s)
 
     class Tick(BaseCallback):
         def _on_step(self) -> bool:
@@ -216,6 +217,8 @@ def main() -> None:
     parser.add_argument("--eval-every", type=float, default=30.0, help="training time between evaluations [s]")
     parser.add_argument("--trainers", default="ours,sb3", help="comma-separated: ours, sb3")
     parser.add_argument("--agent", default="ddpg", help="our agent: an entry of conf/agent (ddpg: the paper's)")
+    parser.add_argument("--settle-s", type=float, default=5.0,
+                        help="start-up [s] left out of the held-out score (ahc-train's settle_s; 0: the whole history)")
     parser.add_argument("--sb3-qf", default="96,512", type=lambda s: [int(v) for v in s.split(",")],
                         help="SB3 critic hidden layers (see the module docstring)")
     args = parser.parse_args()
@@ -228,7 +231,7 @@ def main() -> None:
             print("stable_baselines3 is not installed: SB3 skipped")
             trainers.remove("sb3")
     exo = held_out()
-    bound = float(oracle_table(exo, OracleConfig(dt=exo.dt), WinchParams())["oracle_pct"].iloc[0])
+    bound = float(oracle_table(exo, OracleConfig(dt=exo.dt, settle=args.settle_s), WinchParams())["oracle_pct"].iloc[0])
     print(f"held-out moderate history: optimal bound {bound:.3f} %")
     names = {"ours": f"ahc Trainer ({args.agent})", "sb3": f"SB3 DDPG (qf={args.sb3_qf})"}
     results = {}

@@ -15,6 +15,8 @@ defaults:
 
 seeds: [0]          # one realisation of sea, noise and disturbance per seed and sea state
 n_substeps: 1       # winch sub-steps per control step
+settle_s: 5.0       # s of start-up left out of every metric and the bound (the winch starts at rest while the
+                    # ship is mid-wave; 0: score the whole history)
 traces: true        # write traces.rrd (Rerun)
 threads: 2          # torch.set_num_threads
 skip_existing: false  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)

@@ -18,6 +18,7 @@ seed: 0
 threads: 2
 progress: true          # tqdm progress bar with the latest episode's reward and compensation
 resume: null            # a checkpoint (or a run's checkpoints/ folder) to continue from
+settle_s: 5.0           # s of start-up left out of the held-out scores and the bound (ahc-evaluate's settle_s)
 
 train:
   sea_state: moderate   # must be one of the sea_state group's entries
@@ -28,6 +29,7 @@ train:
   utd_ratio: 1.0        # gradient updates per collected transition
   pool_records: 16      # training histories (the paper: one of 300 s)
   pool_duration: 3000.0
+  pool_scale: [1.0, 1.0] # each history's amplitude times a log-uniform gain in [lo, hi] (domain randomisation)
   eval_every: 20000
   checkpoint_every: 20000
   select_on: moderate

@@ -41,7 +41,9 @@ def test_evaluate_writes_metrics_psd_traces_and_run_record(tmp_path):
     np.testing.assert_allclose(moderate["compensated"], moderate["z_w"] + moderate["z_winch"], atol=1e-12)
     assert moderate["reference"].max() == pytest.approx(1.0)
     row = table[(table.sea_state == "moderate") & (table.seed == 1)].iloc[0]
-    rms = np.sqrt(np.mean((moderate["compensated"] - moderate["reference"]) ** 2))
+    scored = moderate["__time__"] >= row["settle_s"]  # the default leaves the first 5 s out
+    assert row["settle_s"] == 5.0 and scored.sum() == 4001 - 50
+    rms = np.sqrt(np.mean((moderate["compensated"] - moderate["reference"])[scored] ** 2))
     assert row["compensated_rms_m"] == pytest.approx(rms, rel=1e-6)
     record = json.loads((out / "run.json").read_text())
     assert record["seed"] == 0 and "numba" in record["versions"]
@@ -90,6 +92,8 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
         ("controller.dt=0.1", "controller.dt = 0.1 s is too coarse"),
         ("scenario=offset_tracking scenario.reference.ramp=0", "scenario.reference.ramp must be a finite number > 0"),
         ("seeds=[]", "seeds must be a non-empty list"),
+        ("settle_s=-1", "settle_s must be a finite number >= 0 s, got -1"),
+        ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope", "unknown builtin policy 'nope'; available: ['ddpg']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),

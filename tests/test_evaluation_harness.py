@@ -82,6 +82,31 @@ def test_metrics_and_psd_tables_follow_the_definitions():
         assert group.loc[peak, "psd_compensated"] < 1e-3 * group.loc[peak, "psd_uncompensated"]
 
 
+def test_a_settle_time_leaves_the_start_up_out_of_every_metric():
+    """By hand: 1 m of error for the first 5 s (the start from rest), then 1 % of the heave. From
+    settle_s = 5 s on the compensation is exactly 99 %; over the whole history the start-up weighs."""
+    t = np.arange(1001) * 0.1
+    z = np.sin(0.5 * t)[None]
+    comp = np.where(t < 5.0, 1.0, 0.01 * z[0])[None]
+    exo = exogenous(("moderate",), (0,), z, np.zeros_like(z), 0.1, 0.1)
+    zeros = np.zeros_like(z)
+    sig = {"z_winch": z, "z_w": comp - z, "compensated": comp, "reference": zeros, "u_p": zeros, "x_p": zeros,
+           "pressure": zeros, "reward": zeros}
+    settled = metrics_table(exo, sig, "hand", Scenario(), WinchParams(), 10.0, settle_s=5.0).iloc[0]
+    whole = metrics_table(exo, sig, "hand", Scenario(), WinchParams(), 10.0).iloc[0]
+    assert settled["compensation_pct"] == pytest.approx(99.0, abs=1e-12)
+    assert settled["compensated_max_abs_m"] == pytest.approx(0.01, abs=1e-4) and whole["compensated_max_abs_m"] == 1
+    by_hand = 100 * (1 - np.sqrt(np.mean(comp**2)) / np.sqrt(np.mean(z**2)))
+    assert whole["compensation_pct"] == pytest.approx(by_hand, rel=1e-12) and by_hand < 80
+    assert settled["settle_s"] == 5.0 and settled["duration_s"] == whole["duration_s"] == 100.0
+    psd = psd_table(exo, sig, "hand", Scenario(), settle_s=5.0)
+    np.testing.assert_array_equal(psd["psd_compensated"], metrics.psd(comp[:, 50:], 0.1)[1][0])
+    for bad, message in ((-1.0, "settle_s must be a finite number >= 0 s"), (float("nan"), "settle_s must be"),
+                         (99.95, "leaves fewer than 2 samples of a 100 s history")):
+        with pytest.raises(ValueError, match=message):
+            metrics_table(exo, sig, "hand", Scenario(), WinchParams(), 10.0, settle_s=bad)
+
+
 def test_resampled_record_keeps_the_samples_and_interpolates_between():
     z = np.array([[0.0, 1.0, 0.0]])
     zf, zdf = resample_record(z, np.array([[10.0, 0.0, -10.0]]), 0.1, 0.01)

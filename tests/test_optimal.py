@@ -99,10 +99,29 @@ def test_the_oracle_tracks_a_reference_and_knows_the_disturbance():
                                            ("very_rough", 88.9)])
 def test_the_bound_on_the_papers_histories_matches_the_reference_figures(sea, expected):
     """The issue's figures, measured independently on the paper's histories (first 1000 s after a 5 s
-    start-up transient): 100.0 / 100.0 / 99.3 / 88.9 %."""
+    start-up transient): 100.0 / 100.0 / 99.3 / 88.9 %, with the start-up in the objective or not."""
     z = reference_heave(sea)[:10001]
-    res = oracle_rollout(z)
-    assert _pct(z, z + res.states[:, 3], start=50) == pytest.approx(expected, abs=0.06)
+    exo = exogenous((sea,), (0,), z[None], np.gradient(z, 0.1)[None], 0.1, 0.1)
+    for settle in (0.0, 5.0):
+        res = oracle_rollout(z, OracleConfig(settle=settle))
+        assert _pct(z, z + res.states[:, 3], start=50) == pytest.approx(expected, abs=0.06)
+    assert oracle_table(exo, OracleConfig(settle=5.0), WINCH)["oracle_pct"].iloc[0] == pytest.approx(expected, abs=0.06)
+
+
+def test_a_settle_time_takes_the_start_up_out_of_the_bound():
+    """A 0.1 m heave about a 0.5 m offset, from rest: the winch needs about a second to take up the
+    offset, so over the whole history even the bound is far from 100 %; from 5 s on the bound, whose
+    objective then leaves the start-up out, is complete, and no lower than the whole-history optimum
+    scored from 5 s on (it optimises exactly that score; to the solver's 1e-5 points)."""
+    t = np.arange(3001) * 0.1
+    z = 0.5 + 0.1 * np.sin(0.5 * t)
+    whole = oracle_rollout(z)
+    settled = oracle_rollout(z, OracleConfig(settle=5.0))
+    assert _pct(z, z + whole.states[:, 3]) < 99.0
+    assert _pct(z, z + settled.states[:, 3], start=50) > 99.99
+    assert _pct(z, z + settled.states[:, 3], start=50) >= _pct(z, z + whole.states[:, 3], start=50) - 1e-5
+    with pytest.raises(ValueError, match="oracle.settle must be a finite number >= 0"):
+        OracleConfig(settle=-1.0)
 
 
 def test_mpc_with_a_long_perfect_preview_reaches_the_bound_and_without_preview_it_does_not():

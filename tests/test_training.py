@@ -134,3 +134,27 @@ def test_actor_out_init_sets_the_output_layers_range():
     assert make_agent(AgentConfig(), 10.0, 1).actor[0].module[1][-1].weight.abs().max() > 3e-3  # PyTorch's default
     with pytest.raises(ValueError, match="agent.obs_scale must be 4 finite numbers > 0"):
         make_agent(AgentConfig(obs_scale=(1.0, 0.0, 1.0, 1.0)), 10.0, 1)
+
+
+def test_pool_scale_multiplies_each_training_history_by_its_own_gain():
+    """[1, 1] leaves the sea as it is; [lo, hi] scales each record (heave, rate and preview together)
+    by one gain in [lo, hi], log-uniform: the records are proportional to the unscaled ones."""
+    from ahc.agents.training import TrainConfig
+    from ahc.apps.train import training_pool
+    from ahc.config import build_heave_model
+    from ahc.ocean.spectra import PAPER_SEA_STATES
+    from ahc.prediction.preview import PreviewConfig
+
+    model = build_heave_model(PAPER_SEA_STATES["moderate"], {}, {})
+    preview = PreviewConfig(steps=3, stride=2)
+    base = training_pool(model, TrainConfig(pool_records=64, pool_duration=50.0), 0.1, 0, preview)._zz
+    scaled = training_pool(model, TrainConfig(pool_records=64, pool_duration=50.0, pool_scale=[0.5, 3.0]), 0.1, 0,
+                           preview)._zz
+    gain = scaled[..., 0].abs().amax(1) / base[..., 0].abs().amax(1)
+    torch.testing.assert_close(scaled, base * gain[:, None, None], rtol=1e-5, atol=1e-7)
+    assert gain.min() >= 0.5 and gain.max() <= 3.0 and gain.max() / gain.min() > 3  # spread over the range
+    log_gain = gain.log()  # log-uniform on [log 0.5, log 3]: its mean is the midpoint
+    assert abs(log_gain.mean().item() - 0.5 * (np.log(0.5) + np.log(3.0))) < 3 * 0.52 / np.sqrt(64)
+    for bad in ([2.0, 1.0], [0.0, 1.0], [1.0], [1.0, float("inf")]):
+        with pytest.raises(ValueError, match=r"train.pool_scale must be \[lo, hi\] with 0 < lo <= hi"):
+            TrainConfig(pool_scale=bad)

@@ -45,7 +45,9 @@ class TrainConfig:
     uniform random actions first; utd_ratio: gradient updates per transition; pool_records,
     pool_duration [s]: the training histories (the paper: one of 300 s); eval_every: transitions
     between held-out evaluations; checkpoint_every: transitions between checkpoints; select_on: the
-    sea state whose held-out compensation selects the best policy; sea_state: the training sea."""
+    sea state whose held-out compensation selects the best policy; sea_state: the training sea;
+    pool_scale: [lo, hi], each training history's amplitude is multiplied by a factor drawn
+    log-uniformly in it ([1, 1]: the sea as it is; > 1 reaches the rope-speed limit of a calmer sea)."""
 
     sea_state: str = "moderate"
     envs: int = 8
@@ -58,8 +60,14 @@ class TrainConfig:
     eval_every: int = 20_000
     checkpoint_every: int = 20_000
     select_on: str = "moderate"
+    pool_scale: tuple[float, float] = (1.0, 1.0)
 
     def __post_init__(self) -> None:
+        lo_hi = tuple(self.pool_scale) if isinstance(self.pool_scale, (list, tuple)) else ()
+        if not (len(lo_hi) == 2 and all(isinstance(v, (int, float)) and math.isfinite(v) for v in lo_hi)
+                and 0 < lo_hi[0] <= lo_hi[1]):
+            raise ValueError(f"train.pool_scale must be [lo, hi] with 0 < lo <= hi, got {self.pool_scale!r}")
+        object.__setattr__(self, "pool_scale", (float(lo_hi[0]), float(lo_hi[1])))
         for key in ("envs", "total_frames", "frames_per_batch", "pool_records", "eval_every", "checkpoint_every"):
             v = getattr(self, key)
             if not (isinstance(v, int) and v >= 1):
@@ -103,9 +111,10 @@ class Trainer:
         self, agent: Agent, cfg: TrainConfig, env_cfg: EnvConfig, winch: WinchParams, pool: RecordedHeave,
         validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
         resume_path: Path | None = None, run_config: dict | None = None, preview: PreviewConfig | None = None,
+        settle_s: float = 0.0,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
-        self.preview = preview
+        self.preview, self.settle_s = preview, settle_s
         self.pool, self.validation, self.out, self.seed = pool, validation, Path(out), seed
         self.scenario, self.noise, self.disturbance = scenario, noise, disturbance
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
@@ -138,7 +147,7 @@ class Trainer:
         rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max,
                             preview=self.preview)
         table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
-                              self.env_cfg.u_max)
+                              self.env_cfg.u_max, self.settle_s)
         table.insert(0, "frames", self.state.frames)
         return table
 

@@ -27,8 +27,8 @@ from ahc.config import (
 )
 from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
-    Exogenous, Rollout, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
-    run_mpc, signals, synthetic_heave, trace_dict, with_oracle,
+    Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
+    run_mpc, scored, signals, synthetic_heave, trace_dict, with_oracle,
 )
 from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
@@ -91,18 +91,21 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         seas_cfg = build_sea_states(cfg.sea_state)
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
+    settle_s = cfg.settle_s
+    scored(settle_s, record_dt, (z.shape[1] - 1) // check_stride(record_dt, dt) + 1)  # before the runs
     exo = exogenous(
         seas, runs, z, zdot, record_dt, dt,
         None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
     )
     sig = signals(exo, controller.run(exo))
-    table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max)
-    table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max), winch)
+    table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max, settle_s)
+    table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), winch)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
     return {
-        "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario), "traces": trace_dict(exo, sig),
+        "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario, settle_s),
+        "traces": trace_dict(exo, sig),
         "time_s": (torch.arange(sig["z_winch"].shape[1], dtype=torch.float64) * record_dt).numpy(),
         "elapsed_s": time.perf_counter() - t0,
     }

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import hydra
@@ -28,14 +29,33 @@ from ahc.config import (
 )
 from ahc.envs import RecordedHeave
 from ahc.evaluation.harness import (
-    Scenario, exogenous, metrics_table, run_actor, signals, synthetic_heave, with_oracle,
+    Scenario, exogenous, metrics_table, run_actor, scored, signals, synthetic_heave, with_oracle,
 )
 from ahc.evaluation.traces import write_learning_curve
+from ahc.ocean.ship_motion import WinchHeaveModel
+from ahc.prediction.preview import PreviewConfig
 from ahc.runinfo import atomic_write_csv, write_run_record
 
 
 def build_agent_config(node) -> AgentConfig:
     return build(AgentConfig, node, "agent")
+
+
+def training_pool(
+    model: WinchHeaveModel, cfg: TrainConfig, dt: float, seed: int, preview: PreviewConfig,
+) -> RecordedHeave:
+    """cfg.pool_records histories of cfg.pool_duration s at dt [s] from the training sea's model, each
+    times its amplitude gain (log-uniform in cfg.pool_scale), with their perfect preview channels."""
+    records = model.sample(cfg.pool_records, cfg.pool_duration, dt, torch.Generator().manual_seed(seed))
+    lo, hi = cfg.pool_scale
+    gain = torch.empty(cfg.pool_records, 1, dtype=records.z.dtype).uniform_(
+        math.log(lo), math.log(hi), generator=torch.Generator().manual_seed(seed + 1)).exp()
+    z, zdot = records.z * gain, records.zdot * gain
+    ahead = None  # the pool's preview, from its noise-free records
+    if preview.steps:
+        z64 = z.double().numpy()
+        ahead = torch.as_tensor(preview.channels(z64, z64, dt), dtype=z.dtype)
+    return RecordedHeave(z, zdot, dt, random_window=True, preview=ahead)
 
 
 def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
@@ -61,29 +81,27 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
                          env_cfg.dt, *spectra)
 
     preview = build_preview(cfg.get("preview"))
-    records = models[train_sea].sample(train_cfg.pool_records, train_cfg.pool_duration, env_cfg.dt,
-                                       torch.Generator().manual_seed(int(cfg.seed)))
-    ahead = None  # the pool's preview, predicted from its noise-free records
-    if preview.steps:
-        z = records.z.double().numpy()
-        ahead = torch.as_tensor(preview.channels(z, z, env_cfg.dt), dtype=records.z.dtype)
-    pool = RecordedHeave(records.z, records.zdot, env_cfg.dt, random_window=True, preview=ahead)
+    settle_s = cfg.get("settle_s", 0.0)  # a run recorded before the key scored whole histories
+    for key in ("validation", "final"):  # refuse a settle time as long as a held-out history before training
+        scored(settle_s, env_cfg.dt, int(float(cfg[key].duration) / env_cfg.dt) + 1)
+    pool = training_pool(models[train_sea], train_cfg, env_cfg.dt, int(cfg.seed), preview)
     agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, n_obs=4 + preview.steps)
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
-            "trained_on": train_sea, "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
+            "trained_on": train_sea, "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed),
+            "heave_rate": env_cfg.heave_rate,
             "preview": preview.to_dict()}
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
-        run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview,
+        run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
     )
     state = trainer.run(meta, progress=bool(cfg.progress))
     write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"))
     policy, _ = load_policy(out / "policy")
     exo = held_out(cfg.final, "final")
     rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
-    table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max)
-    table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max), winch)
+    table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max, settle_s)
+    table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))

@@ -3,7 +3,9 @@
 The exogenous signals of one evaluation (`Exogenous`) are drawn once, on the controller's step dt,
 from the same components as the paper-grid records (waves.dt, 0.1 s): a controller at 100 Hz and a
 policy at 10 Hz face the same sea, noise and disturbance. Metrics, PSDs and traces are computed on
-the record grid (every `stride`-th sample), as the paper's Table 3 on its 0.1 s samples.
+the record grid (every `stride`-th sample), as the paper's Table 3 on its 0.1 s samples, from the
+settle time on (``settle_s``: the start-up from rest while the ship is mid-wave is left out; 0 scores
+the whole history).
 Time alignment: the compensated motion at t_k is z_w(t_k) + z_winch(t_k) with z_w the true winch
 state at t_k; the control u_k applied over [t_k, t_k+1) is computed from measurements at t_k.
 Executors, equal to each other on the same signals (tested): `run_law` (a `LinearLaw`, compiled),
@@ -29,7 +31,7 @@ from ahc.envs.reward import compensation_reward
 from ahc.evaluation import metrics
 from ahc.evaluation.fast_loop import run_linear_law
 from ahc.ocean.ship_motion import WinchHeaveModel
-from ahc.optimal.oracle import OracleConfig, oracle_rollout
+from ahc.optimal.oracle import OracleConfig, oracle_rollout, settle_steps
 from ahc.prediction.preview import PreviewConfig
 from ahc.signals import FlatSpectrum, OffsetProfile, band_limited
 from ahc.winch import WinchParams
@@ -298,12 +300,25 @@ def signals(exo: Exogenous, rollout: Rollout) -> dict[str, np.ndarray]:
     return out
 
 
+def scored(settle_s: float, record_dt: float, k: int) -> slice:
+    """The samples of a K-sample record (step record_dt [s]) that the metrics score: t_k >= settle_s."""
+    if isinstance(settle_s, bool) or not isinstance(settle_s, (int, float)) or not math.isfinite(settle_s) \
+            or settle_s < 0:
+        raise ValueError(f"settle_s must be a finite number >= 0 s, got {settle_s!r}")
+    start = settle_steps(settle_s, record_dt)
+    if k - start < 2:
+        raise ValueError(f"settle_s = {settle_s} s leaves fewer than 2 samples of a {(k - 1) * record_dt:g} s history")
+    return slice(start, None)
+
+
 def metrics_table(
     exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario, winch: WinchParams,
-    u_max: float,
+    u_max: float, settle_s: float = 0.0,
 ) -> pd.DataFrame:
-    """One row per run: the paper's metrics (section 5) and ours, on the record grid."""
+    """One row per run: the paper's metrics (section 5) and ours, on the record grid from settle_s [s] on."""
     record_dt = exo.dt * exo.stride
+    k = sig["z_winch"].shape[1]
+    sig = {name: v[:, scored(settle_s, record_dt, k)] for name, v in sig.items()}
     z, err = sig["z_winch"], sig["compensated"] - sig["reference"]
     rows = {
         "sea_state": exo.sea_states, "seed": exo.seeds, "controller": controller, "scenario": scenario.name,
@@ -314,11 +329,11 @@ def metrics_table(
         "swash_saturated_pct": 100 * metrics.saturation_fraction(sig["x_p"], winch.x_p_max),
         "rms_control_effort": metrics.rms_control_effort(sig["u_p"]),
         "mean_reward": sig["reward"].mean(axis=-1),
-        "control_dt_s": exo.dt, "duration_s": (z.shape[1] - 1) * record_dt,
+        "control_dt_s": exo.dt, "duration_s": (k - 1) * record_dt, "settle_s": float(settle_s),
     }
     if scenario.reference is not None:
         p = scenario.reference
-        t = np.arange(z.shape[1]) * record_dt
+        t = np.arange(k)[scored(settle_s, record_dt, k)] * record_dt
         window = (t >= p.start) & (t <= p.end)
         rows["tracking_rms_m"] = metrics.tracking_rms_error(sig["compensated"][:, window], sig["reference"][:, window])
     if "noise_z" in sig:
@@ -338,14 +353,16 @@ def _bound(z: np.ndarray, cfg: OracleConfig, winch: WinchParams, r: np.ndarray |
     key = key.hexdigest()
     if key not in _ORACLE_CACHE:
         res = oracle_rollout(z, cfg, winch, reference=r, disturbance=d)
-        _ORACLE_CACHE[key] = float(metrics.heave_compensation_pct(z, z + res.states[:, 3] - (0.0 if r is None else r)))
+        keep = scored(cfg.settle, cfg.dt, len(z))
+        err = z + res.states[:, 3] - (0.0 if r is None else r)
+        _ORACLE_CACHE[key] = float(metrics.heave_compensation_pct(z[keep], err[keep]))
     return _ORACLE_CACHE[key]
 
 
 def oracle_table(exo: Exogenous, cfg: OracleConfig, winch: WinchParams) -> pd.DataFrame:
     """``oracle_pct``: the optimal bound (`ahc.optimal.oracle`) of every run on the record grid (cfg.dt
-    = the record step), knowing its heave, reference and disturbance (averaged over each record step).
-    Noise does not enter: the bound is on the true heave."""
+    = the record step), knowing its heave, reference and disturbance (averaged over each record step),
+    scored from cfg.settle on. Noise does not enter: the bound is on the true heave."""
     s = exo.stride
     z = exo.z[:, ::s]
     k = z.shape[1]
@@ -369,12 +386,15 @@ def with_oracle(table: pd.DataFrame, exo: Exogenous, cfg: OracleConfig | None, w
     return table
 
 
-def psd_table(exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario) -> pd.DataFrame:
+def psd_table(
+    exo: Exogenous, sig: Mapping[str, np.ndarray], controller: str, scenario: Scenario, settle_s: float = 0.0,
+) -> pd.DataFrame:
     """Welch PSDs [m^2 s/rad] of the compensated motion about the reference and of the uncompensated
-    heave, long format: one row per run and frequency [rad/s]."""
+    heave from settle_s [s] on, long format: one row per run and frequency [rad/s]."""
     dt = exo.dt * exo.stride
-    omega, s_comp = metrics.psd(sig["compensated"] - sig["reference"], dt)
-    _, s_unc = metrics.psd(sig["z_winch"], dt)
+    keep = scored(settle_s, dt, sig["z_winch"].shape[1])
+    omega, s_comp = metrics.psd((sig["compensated"] - sig["reference"])[:, keep], dt)
+    _, s_unc = metrics.psd(sig["z_winch"][:, keep], dt)
     n = len(omega)
     return pd.DataFrame({
         "sea_state": np.repeat(exo.sea_states, n), "seed": np.repeat(exo.seeds, n),

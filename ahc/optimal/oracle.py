@@ -6,11 +6,14 @@ that minimise sum_k (z_winch + z_w - r)^2 at t_k under the winch dynamics, |u_p|
 histories are solved by windows: each QP spans `window` seconds, its first `window - overlap`
 seconds are kept and the next window starts from the state reached there. The winch forgets its
 past in about a second (the slowest stable pole is the swash's 1 s), so an overlap of tens of
-seconds makes the windowed solution equal the one-shot solution (tested).
+seconds makes the windowed solution equal the one-shot solution (tested). With ``settle`` > 0 the
+error before t = settle is left out of the objective, as it is out of the metric (the start-up from
+rest while the ship is mid-wave), so the bound is the best score under that metric.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import clarabel
@@ -22,19 +25,26 @@ from ahc.optimal.winch_qp import HorizonQP, horizon_qp
 from ahc.winch import WinchParams
 
 
+def settle_steps(settle: float, dt: float) -> int:
+    """Index of the first sample t_k = k dt at or after the settle time [s] (the first one scored)."""
+    return math.ceil(settle / dt - 1e-9)
+
+
 @dataclass(frozen=True)
 class OracleConfig:
     """dt: control step of the bound [s] (u_p held over it); window, overlap [s]; u_max on |u_p|;
-    r_u: weight on u_p^2 [m^2] (a regulariser: the solution is unique)."""
+    r_u: weight on u_p^2 [m^2] (a regulariser: the solution is unique); settle: start-up time [s]
+    whose error the objective (and the score) leaves out."""
 
     dt: float = 0.1
     window: float = 1000.0
     overlap: float = 50.0
     u_max: float = 10.0
     r_u: float = 1e-8
+    settle: float = 0.0
 
     def __post_init__(self) -> None:
-        check_tuning(self, ("dt", "window", "u_max"), ("overlap", "r_u"), prefix="oracle")
+        check_tuning(self, ("dt", "window", "u_max"), ("overlap", "r_u", "settle"), prefix="oracle")
         if self.overlap >= self.window:
             raise ValueError(f"oracle.overlap = {self.overlap} must be smaller than oracle.window = {self.window}")
 
@@ -86,6 +96,7 @@ def oracle_rollout(
     steps = k_total - 1
     n_win = min(steps, max(1, round(cfg.window / cfg.dt)))
     keep = max(1, n_win - round(cfg.overlap / cfg.dt))
+    settle = settle_steps(cfg.settle, cfg.dt)
     qps: dict[int, HorizonQP] = {}
     states = np.zeros((k_total, 4))
     states[0] = np.zeros(4) if x0 is None else x0
@@ -94,9 +105,13 @@ def oracle_rollout(
     k = 0
     while k < steps:
         n = min(n_win, steps - k)
-        if n not in qps:
-            qps[n] = horizon_qp(winch, cfg.dt, n, cfg.u_max, cfg.r_u)
-        u, x, it = _solve(qps[n], states[k], z[k + 1:k + 1 + n] - r[k + 1:k + 1 + n], d[k:k + n])
+        if k < settle:  # a window with samples before the settle time: weight 0 on them
+            qp = horizon_qp(winch, cfg.dt, n, cfg.u_max, cfg.r_u, (np.arange(k + 1, k + 1 + n) >= settle) * 1.0)
+        else:
+            if n not in qps:
+                qps[n] = horizon_qp(winch, cfg.dt, n, cfg.u_max, cfg.r_u)
+            qp = qps[n]
+        u, x, it = _solve(qp, states[k], z[k + 1:k + 1 + n] - r[k + 1:k + 1 + n], d[k:k + n])
         iterations.append(it)
         m = n if k + n == steps else min(keep, n)
         actions[k:k + m] = u[:m]

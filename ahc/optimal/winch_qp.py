@@ -7,8 +7,9 @@ x_(k+1) = Ad x_k + Bd u_k + Ed (gravity_accel + d_k), as equality rows; |u_k| <=
 |x_p(t_k)| <= x_p_max as bounds. Inside a step x_p moves monotonically from x_p(t_k) towards u_k
 (its own first-order law), so bounding it at the step ends bounds it everywhere: a solution is a
 trajectory of the saturated plant, not only of the linear model.
-Cost: sum_k (z_winch(t_k) + z_w(t_k) - r(t_k))^2, k = 1..N (the compensated motion about the
-reference, what the compensation metric measures) + r_u sum_k u_k^2 (a small regulariser).
+Cost: sum_k w_k (z_winch(t_k) + z_w(t_k) - r(t_k))^2, k = 1..N (the compensated motion about the
+reference, what the compensation metric measures; w_k = 1 unless given, 0 for samples the metric
+leaves out) + r_u sum_k u_k^2 (a small regulariser).
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ class HorizonQP:
     Ed: np.ndarray
     gravity_accel: float
     x_p_max: float
+    weights: np.ndarray
 
     @property
     def n_var(self) -> int:
@@ -51,7 +53,7 @@ class HorizonQP:
     def linear_cost(self, target: np.ndarray) -> np.ndarray:
         """q for a target (N,) = z_winch - r at t_1..t_N [m] (minimise sum (z_w + target)^2)."""
         q = np.zeros(self.n_var)
-        q[self.n + Z_W::NX] = 2.0 * np.asarray(target, dtype=np.float64)
+        q[self.n + Z_W::NX] = 2.0 * self.weights * np.asarray(target, dtype=np.float64)
         return q
 
     def bounds(self, x0: np.ndarray, disturbance: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -69,14 +71,20 @@ class HorizonQP:
         return v[: self.n], v[self.n:].reshape(self.n, NX)
 
 
-def horizon_qp(winch: WinchParams, dt: float, n: int, u_max: float, r_u: float = 1e-8) -> HorizonQP:
-    """The QP of `n` control steps of dt [s] (exact ZOH model, pressure in MPa)."""
+def horizon_qp(
+    winch: WinchParams, dt: float, n: int, u_max: float, r_u: float = 1e-8, weights: np.ndarray | None = None,
+) -> HorizonQP:
+    """The QP of `n` control steps of dt [s] (exact ZOH model, pressure in MPa); weights (n,) >= 0 on the
+    squared error at t_1..t_n (None: all 1)."""
     if n < 1:
         raise ValueError(f"horizon n = {n!r} is out of range: must be an integer >= 1")
     if not (np.isfinite(u_max) and u_max > 0):
         raise ValueError(f"u_max = {u_max!r} is out of range: must be a finite number > 0")
     if not (np.isfinite(r_u) and r_u >= 0):
         raise ValueError(f"r_u = {r_u!r} is out of range: must be a finite number >= 0")
+    w = np.ones(n) if weights is None else np.asarray(weights, dtype=np.float64)
+    if w.shape != (n,) or not np.isfinite(w).all() or (w < 0).any():
+        raise ValueError(f"weights must be {n} finite numbers >= 0, got shape {w.shape}")
     Ad, Bd, Ed = discrete_matrices(winch, dt)
     # Dynamics rows: x_(k+1) - Ad x_k - Bd u_k = Ed (g + d_k) (+ Ad x0 for k = 0).
     eye_n = sp.identity(n, format="csc")
@@ -88,8 +96,8 @@ def horizon_qp(winch: WinchParams, dt: float, n: int, u_max: float, r_u: float =
     xp_pick = sp.kron(eye_n, sp.csc_matrix(np.eye(1, NX, 0)))
     xp_rows = sp.hstack([sp.csc_matrix((n, n)), xp_pick])
     A = sp.vstack([dyn, u_rows, xp_rows], format="csc")
-    state_w = np.zeros(NX)
-    state_w[Z_W] = 2.0
-    P = sp.diags(np.concatenate([np.full(n, 2.0 * r_u), np.tile(state_w, n)]), format="csc")
+    state_w = np.zeros((n, NX))
+    state_w[:, Z_W] = 2.0 * w
+    P = sp.diags(np.concatenate([np.full(n, 2.0 * r_u), state_w.reshape(-1)]), format="csc")
     return HorizonQP(n, float(dt), float(u_max), sp.triu(P, format="csc"), A, Ad, Bd, Ed,
-                     float(winch.gravity_accel), float(winch.x_p_max))
+                     float(winch.gravity_accel), float(winch.x_p_max), w)
