@@ -135,21 +135,22 @@ def pool(seed: int, cfg: TrainConfig, env_cfg: EnvConfig) -> RecordedHeave:
                                     torch.Generator().manual_seed(seed), random_window=True)
 
 
-def agent_config(name: str) -> AgentConfig:
-    """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml) as an AgentConfig."""
+def agent_config(name: str, overrides: list[str] = ()) -> AgentConfig:
+    """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml), with Hydra overrides
+    such as ``agent.actor_lr=5e-4``, as an AgentConfig."""
     from hydra import compose, initialize_config_module
 
     from ahc.apps.train import build_agent_config
 
     with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
-        return build_agent_config(compose(config_name="train", overrides=[f"agent={name}"]).agent)
+        return build_agent_config(compose(config_name="train", overrides=[f"agent={name}", *overrides]).agent)
 
 
 def train_ours(args, exo: Exogenous) -> Clock:
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
-    agent_cfg, env_cfg = agent_config(args.agent), EnvConfig()
-    cfg = TrainConfig(total_frames=NEVER, eval_every=NEVER, checkpoint_every=NEVER, utd_ratio=1.0)
+    agent_cfg, env_cfg = agent_config(args.agent, args.overrides), EnvConfig()
+    cfg = TrainConfig(total_frames=NEVER, eval_every=NEVER, checkpoint_every=NEVER, utd_ratio=args.utd)
     agent = make_agent(agent_cfg, env_cfg.u_max, cfg.envs)
     with tempfile.TemporaryDirectory() as out:
         trainer = Trainer(agent, cfg, env_cfg, WinchParams(), pool(args.seed, cfg, env_cfg), exo, out, args.seed)
@@ -217,6 +218,8 @@ def main() -> None:
     parser.add_argument("--eval-every", type=float, default=30.0, help="training time between evaluations [s]")
     parser.add_argument("--trainers", default="ours,sb3", help="comma-separated: ours, sb3")
     parser.add_argument("--agent", default="ddpg", help="our agent: an entry of conf/agent (ddpg: the paper's)")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides of our agent, e.g. agent.actor_lr=5e-4")
+    parser.add_argument("--utd", type=float, default=1.0, help="our gradient updates per env step (SB3: always 1)")
     parser.add_argument("--settle-s", type=float, default=5.0,
                         help="start-up [s] left out of the held-out score (ahc-train's settle_s; 0: the whole history)")
     parser.add_argument("--sb3-qf", default="96,512", type=lambda s: [int(v) for v in s.split(",")],
