@@ -1,6 +1,7 @@
 """Benchmark: training speed of our DDPG (`ahc.agents.training.Trainer`) against Stable-Baselines3's DDPG.
 
     .venv/bin/python bench/train_speed.py [--minutes 3] [--seed 0] [--trainers ours,sb3] [--agent ddpg]
+        [--utd 1] [--settle-s 5] [--eval-every 30] [agent.KEY=VALUE ...]
 
 Each trainer gets ``--minutes`` of training wall time (one torch thread) on the paper's moderate-sea
 training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
@@ -30,10 +31,13 @@ Where the two differ:
 - data: ours collects 800 steps from 8 winches between update blocks; SB3 alternates 1 step, 1 update.
 Both bootstrap through truncation (episodes only truncate) and use the MSE critic loss.
 
-The optimal bound of the held-out history (`ahc.optimal.oracle`, what any controller without
-preview can at most approach) is printed first: 98.28 % (the 1000 s from rest weigh the start-up).
-Prints per trainer the held-out compensation over training time, then a summary (training wall
-time, env steps, gradient updates, updates/s, minutes to reach 98.5 %). Last line:
+Scores leave out the first ``--settle-s`` = 5 s (the start-up from rest, as ``ahc-train``'s
+``settle_s``). The optimal bound of the held-out history (`ahc.optimal.oracle`, what any controller
+can at most reach) is printed first: 100.00 % from 5 s on (98.28 % with ``--settle-s 0``: over
+the whole 1000 s the start-up from rest weighs). ``--utd`` sets our updates per env step, and
+trailing Hydra overrides change our agent (``agent.tau=0.002``). Prints per trainer the held-out
+compensation over training time, then a summary (training wall time, env steps, gradient updates,
+updates/s, minutes to reach 98.5 %). Last line:
 ``minutes_to_98_5=<minutes or nan>`` for our trainer (absent when ours is not run).
 """
 

@@ -89,6 +89,7 @@ seed: 0
 threads: 1
 progress: false
 resume: null
+settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
@@ -98,6 +99,9 @@ train:
   utd_ratio: 1.0
   pool_records: 16
   pool_duration: 3000.0
+  pool_scale:
+  - 1.0
+  - 1.0
   eval_every: 5000
   checkpoint_every: 20000
   select_on: moderate
