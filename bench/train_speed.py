@@ -1,7 +1,7 @@
 """Benchmark: training speed of our DDPG (`ahc.agents.training.Trainer`) against Stable-Baselines3's DDPG.
 
     .venv/bin/python bench/train_speed.py [--minutes 3] [--seed 0] [--trainers ours,sb3] [--agent ddpg]
-        [--utd 1] [--settle-s 5] [--eval-every 30] [agent.KEY=VALUE ...]
+        [--settle-s 5] [--eval-every 30] [agent.KEY=VALUE | train.KEY=VALUE ...]
 
 Each trainer gets ``--minutes`` of training wall time (one torch thread) on the paper's moderate-sea
 training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
@@ -14,7 +14,7 @@ through `ahc.evaluation.harness.run_actor`; the clock is paused while it does, s
 are training time. The budget is checked between collector batches (ours: 800 env steps and 800
 updates) and after every env step (SB3), so ours can overrun it by one batch.
 
-Ours: TrainConfig() defaults (8 envs stepped together, 800 steps per batch, then 800 updates) with
+Ours: ahc-train's ``train`` keys (8 envs stepped together, 800 steps per batch, then 800 updates) with
 its own evaluations and checkpoints disabled. SB3 (if installed): ``GymHeaveEnv.paper_moderate(seed)``,
 one env, one update after every env step (train_freq 1, gradient_steps 1, learning_starts 2000).
 Where the two differ:
@@ -34,8 +34,8 @@ Both bootstrap through truncation (episodes only truncate) and use the MSE criti
 Scores leave out the first ``--settle-s`` = 5 s (the start-up from rest, as ``ahc-train``'s
 ``settle_s``). The optimal bound of the held-out history (`ahc.optimal.oracle`, what any controller
 can at most reach) is printed first: 100.00 % from 5 s on (98.28 % with ``--settle-s 0``: over
-the whole 1000 s the start-up from rest weighs). ``--utd`` sets our updates per env step, and
-trailing Hydra overrides change our agent (``agent.tau=0.002``). Prints per trainer the held-out
+the whole 1000 s the start-up from rest weighs). Trailing Hydra overrides change our agent and
+trainer (``agent.tau=0.002 train.utd_ratio=0.5``). Prints per trainer the held-out
 compensation over training time, then a summary (training wall time, env steps, gradient updates,
 updates/s, minutes to reach 98.5 %). Last line:
 ``minutes_to_98_5=<minutes or nan>`` for our trainer (absent when ours is not run).
@@ -139,22 +139,28 @@ def pool(seed: int, cfg: TrainConfig, env_cfg: EnvConfig) -> RecordedHeave:
                                     torch.Generator().manual_seed(seed), random_window=True)
 
 
-def agent_config(name: str, overrides: list[str] = ()) -> AgentConfig:
-    """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml), with Hydra overrides
-    such as ``agent.actor_lr=5e-4``, as an AgentConfig."""
+def our_configs(name: str, overrides: list[str] = ()) -> tuple[AgentConfig, TrainConfig]:
+    """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml) and ahc-train's ``train``
+    keys, with Hydra overrides of either (``agent.tau=0.002``, ``train.utd_ratio=0.5``); the Trainer's
+    own evaluations and checkpoints never fall due."""
     from hydra import compose, initialize_config_module
 
     from ahc.apps.train import build_agent_config
+    from ahc.config import build, to_dict
 
+    unknown = [o for o in overrides if not o.startswith(("agent.", "train."))]
+    if unknown:
+        raise SystemExit(f"train_speed.py: overrides must set agent.* or train.* keys, got {unknown}")
     with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
-        return build_agent_config(compose(config_name="train", overrides=[f"agent={name}", *overrides]).agent)
+        cfg = compose(config_name="train", overrides=[f"agent={name}", *overrides])
+    never = {"total_frames": NEVER, "eval_every": NEVER, "checkpoint_every": NEVER}
+    return build_agent_config(cfg.agent), build(TrainConfig, {**to_dict(cfg.train), **never}, "train")
 
 
 def train_ours(args, exo: Exogenous) -> Clock:
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
-    agent_cfg, env_cfg = agent_config(args.agent, args.overrides), EnvConfig()
-    cfg = TrainConfig(total_frames=NEVER, eval_every=NEVER, checkpoint_every=NEVER, utd_ratio=args.utd)
+    (agent_cfg, cfg), env_cfg = our_configs(args.agent, args.overrides), EnvConfig()
     agent = make_agent(agent_cfg, env_cfg.u_max, cfg.envs)
     with tempfile.TemporaryDirectory() as out:
         trainer = Trainer(agent, cfg, env_cfg, WinchParams(), pool(args.seed, cfg, env_cfg), exo, out, args.seed)
@@ -222,8 +228,8 @@ def main() -> None:
     parser.add_argument("--eval-every", type=float, default=30.0, help="training time between evaluations [s]")
     parser.add_argument("--trainers", default="ours,sb3", help="comma-separated: ours, sb3")
     parser.add_argument("--agent", default="ddpg", help="our agent: an entry of conf/agent (ddpg: the paper's)")
-    parser.add_argument("overrides", nargs="*", help="Hydra overrides of our agent, e.g. agent.actor_lr=5e-4")
-    parser.add_argument("--utd", type=float, default=1.0, help="our gradient updates per env step (SB3: always 1)")
+    parser.add_argument("overrides", nargs="*",
+                        help="Hydra overrides of our agent and trainer, e.g. agent.tau=0.002 train.utd_ratio=0.5")
     parser.add_argument("--settle-s", type=float, default=5.0,
                         help="start-up [s] left out of the held-out score (ahc-train's settle_s; 0: the whole history)")
     parser.add_argument("--sb3-qf", default="96,512", type=lambda s: [int(v) for v in s.split(",")],
