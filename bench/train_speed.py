@@ -54,10 +54,12 @@ import torch
 from ahc.agents import AgentConfig, make_agent
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import build_heave_model
-from ahc.envs import EnvConfig, RecordedHeave
+from ahc.apps.train import training_pool
+from ahc.envs import EnvConfig
 from ahc.evaluation.harness import (Exogenous, Scenario, exogenous, metrics_table, oracle_table, run_actor, signals,
                                     synthetic_heave)
 from ahc.optimal.oracle import OracleConfig
+from ahc.prediction.preview import PreviewConfig
 from ahc.ocean.spectra import PAPER_SEA_STATES
 from ahc.winch import WinchParams
 
@@ -132,13 +134,6 @@ class _ClockHook:
         return None
 
 
-def pool(seed: int, cfg: TrainConfig, env_cfg: EnvConfig) -> RecordedHeave:
-    """The training pool, as ahc-train (and GymHeaveEnv.paper_moderate) builds it."""
-    model = build_heave_model(PAPER_SEA_STATES["moderate"], {}, {})
-    return RecordedHeave.from_model(model, cfg.pool_records, cfg.pool_duration, env_cfg.dt,
-                                    torch.Generator().manual_seed(seed), random_window=True)
-
-
 def our_configs(name: str, overrides: list[str] = ()) -> tuple[AgentConfig, TrainConfig]:
     """The ``agent`` config group's entry ``name`` (conf/agent/<name>.yaml) and ahc-train's ``train``
     keys, with Hydra overrides of either (``agent.tau=0.002``, ``train.utd_ratio=0.5``); the Trainer's
@@ -163,7 +158,9 @@ def train_ours(args, exo: Exogenous) -> Clock:
     (agent_cfg, cfg), env_cfg = our_configs(args.agent, args.overrides), EnvConfig()
     agent = make_agent(agent_cfg, env_cfg.u_max, cfg.envs)
     with tempfile.TemporaryDirectory() as out:
-        trainer = Trainer(agent, cfg, env_cfg, WinchParams(), pool(args.seed, cfg, env_cfg), exo, out, args.seed)
+        pool = training_pool(build_heave_model(PAPER_SEA_STATES[cfg.sea_state], {}, {}), cfg, env_cfg.dt, args.seed,
+                             PreviewConfig())  # ahc-train's own pool (train.pool_* keys included)
+        trainer = Trainer(agent, cfg, env_cfg, WinchParams(), pool, exo, out, args.seed)
         clock = Clock(args.minutes * 60, args.eval_every, exo, env_cfg, agent.policy,
                       lambda: (trainer.state.frames, trainer.state.updates), args.settle_s)
         trainer.checkpointer = _ClockHook(trainer.checkpointer, clock)

@@ -318,7 +318,8 @@ def metrics_table(
     """One row per run: the paper's metrics (section 5) and ours, on the record grid from settle_s [s] on."""
     record_dt = exo.dt * exo.stride
     k = sig["z_winch"].shape[1]
-    sig = {name: v[:, scored(settle_s, record_dt, k)] for name, v in sig.items()}
+    keep = scored(settle_s, record_dt, k)
+    sig = {name: v[:, keep] for name, v in sig.items()}
     z, err = sig["z_winch"], sig["compensated"] - sig["reference"]
     rows = {
         "sea_state": exo.sea_states, "seed": exo.seeds, "controller": controller, "scenario": scenario.name,
@@ -333,7 +334,7 @@ def metrics_table(
     }
     if scenario.reference is not None:
         p = scenario.reference
-        t = np.arange(k)[scored(settle_s, record_dt, k)] * record_dt
+        t = np.arange(k)[keep] * record_dt
         window = (t >= p.start) & (t <= p.end)
         rows["tracking_rms_m"] = metrics.tracking_rms_error(sig["compensated"][:, window], sig["reference"][:, window])
     if "noise_z" in sig:
