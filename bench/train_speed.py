@@ -5,9 +5,9 @@
 
 Each trainer gets ``--minutes`` of training wall time (one torch thread) on the paper's moderate-sea
 training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
-(AgentConfig() defaults, one gradient update per env step, 2000 uniform random steps first); ours
-can take another entry of the ``agent`` config group instead (``--agent ddpg_error``, the shipped
-policy's setting), SB3 always has the paper's. Every
+(AgentConfig() defaults, one gradient update per env step, TrainConfig().init_random_frames = 800 uniform
+random steps first); ours can take another entry of the ``agent`` config group instead (``--agent
+ddpg_error``, the shipped policy's setting), SB3 always has the paper's. Every
 ``--eval-every`` s of training time the deterministic policy runs on the same held-out history
 (moderate sea, seed 1000, 1000 s at dt 0.1 s: the moderate history of ``ahc-train``'s validation)
 through `ahc.evaluation.harness.run_actor`; the clock is paused while it does, so all times below
@@ -16,7 +16,8 @@ updates) and after every env step (SB3), so ours can overrun it by one batch.
 
 Ours: ahc-train's ``train`` keys (8 envs stepped together, 800 steps per batch, then 800 updates) with
 its own evaluations and checkpoints disabled. SB3 (if installed): ``GymHeaveEnv.paper_moderate(seed)``,
-one env, one update after every env step (train_freq 1, gradient_steps 1, learning_starts 2000).
+one env, one update after every env step (train_freq 1, gradient_steps 1, learning_starts = the default
+init_random_frames, 800, whatever overrides ours gets).
 Where the two differ:
 - learning rate: SB3 has one for actor and critic: 1e-3 (ours: actor 1e-3, critic 2e-3);
 - critic: ours is the paper's two-branch net (obs -> 64, action/u_max -> 32, concatenated -> 512 -> Q,

@@ -53,7 +53,7 @@ class TrainConfig:
     envs: int = 8
     total_frames: int = 450_000
     frames_per_batch: int = 800
-    init_random_frames: int = 2000
+    init_random_frames: int = 800
     utd_ratio: float = 1.0
     pool_records: int = 16
     pool_duration: float = 3000.0
