@@ -79,8 +79,8 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
     assert proc.returncode == 0, proc.stderr
     row = pd.read_csv(out / "metrics.csv").iloc[0]
     assert (row["controller"], row["control_dt_s"]) == ("ddpg", 0.1)
-    # its own training run measured 99.1 and 99.3 % on 10000 s moderate histories (seeds 2000, 2001;
-    # ahc/data/policies/ddpg/metrics.csv), 97.6 % on this 400 s one from rest; the PD gets 90 % in this sea
+    # its own training run measured 99.72 and 99.73 % on 10000 s moderate histories (seeds 2000, 2001;
+    # ahc/data/policies/ddpg/metrics.csv), 99.71 % on this 400 s one from 5 s on; the PD gets 90 % in this sea
     assert row["compensation_pct"] > 96
 
 

@@ -95,7 +95,7 @@ train:
   envs: 8
   total_frames: 60000
   frames_per_batch: 800
-  init_random_frames: 2000
+  init_random_frames: 800
   utd_ratio: 1.0
   pool_records: 16
   pool_duration: 3000.0
