@@ -195,7 +195,8 @@ def test_actions_are_clipped_to_u_max_and_nan_is_refused():
     "kwargs,key",
     [({"u_max": 0.0}, "u_max"), ({"dt": -0.1}, "dt"), ({"dt": math.nan}, "dt"),
      ({"episode_steps": 0}, "episode_steps"), ({"initial_state": "random"}, "initial_state"),
-     ({"heave_rate": "central"}, "heave_rate"), ({"kernel": "cython"}, "kernel")],
+     ({"heave_rate": "central"}, "heave_rate"), ({"kernel": "cython"}, "kernel"), ({"reward": "l1"}, "reward"),
+     ({"reward_scale": 0.0}, "reward_scale"), ({"reward_scale": math.inf}, "reward_scale")],
 )
 def test_bad_config_names_the_key(kwargs, key):
     with pytest.raises(ValueError, match=f"env.{key}"):
@@ -211,8 +212,9 @@ def test_episode_longer_than_record_and_mismatched_dt_are_refused():
         HeaveCompensationEnv(RecordedHeave(z, zdot, 0.05), EnvConfig())
 
 
-@pytest.mark.parametrize("dtype,tol", [(torch.float64, 1e-12), (torch.float32, 1e-4)])
-def test_the_compiled_step_equals_the_torch_step(dtype, tol):
+@pytest.mark.parametrize("dtype,tol,reward", [(torch.float64, 1e-12, "paper"), (torch.float32, 1e-4, "paper"),
+                                               (torch.float64, 1e-12, "squared")])
+def test_the_compiled_step_equals_the_torch_step(dtype, tol, reward):
     """env.kernel numba (the CPU default) against torch, with every source, a heave preview, the
     forward-difference rate, clipped actions and a partial reset (per-env clocks)."""
     from ahc.signals import OffsetProfile, OffsetReference
@@ -225,7 +227,7 @@ def test_the_compiled_step_equals_the_torch_step(dtype, tol):
     actions = (torch.rand(60, 4, 1, generator=gen, dtype=dtype) * 2 - 1) * 15
 
     def run(kernel):
-        cfg = EnvConfig(episode_steps=80, kernel=kernel, heave_rate="forward_difference")
+        cfg = EnvConfig(episode_steps=80, kernel=kernel, heave_rate="forward_difference", reward=reward)
         env = HeaveCompensationEnv(RecordedHeave(z, zdot, 0.1, True, preview=ahead), cfg, batch_size=4,
                                    noise=noise, disturbance=dist, dtype=dtype, seed=2,
                                    reference=OffsetReference(OffsetProfile(0.3, 1.0, 1.0, 2.0), 0.1))

@@ -1,7 +1,7 @@
 """The batched TorchRL environment and the histories it draws from."""
 
 from ahc.envs.heave_env import EnvConfig, HeaveCompensationEnv
-from ahc.envs.reward import compensation_reward
+from ahc.envs.reward import compensation_reward, squared_reward
 from ahc.envs.sources import RecordedHeave, RecordedSignal, SyntheticHeave
 
 __all__ = [
@@ -11,4 +11,5 @@ __all__ = [
     "RecordedSignal",
     "SyntheticHeave",
     "compensation_reward",
+    "squared_reward",
 ]

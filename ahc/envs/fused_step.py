@@ -18,7 +18,7 @@ import numpy as np
 # vectorise; "contract" allows fused multiply-adds.
 @numba.njit(cache=True, nogil=True, fastmath={"nnan", "ninf", "nsz", "contract"})
 def env_step(x, u, pg, w_x, w_p, w_d, c, lim, u_max, d, heave, heave_ahead, noise, ref, preview, dt,
-             reward_threshold, slopes, offsets, x_out, obs_out, reward_out):  # pragma: no cover (compiled)
+             reward_threshold, slopes, offsets, reward_scale, x_out, obs_out, reward_out):  # pragma: no cover
     """Advance the states x (4, B) under actions u (B,) [-] and write, for the step's end,
     x_out (4, B), obs_out (4 + P, B) and reward_out (B,).
 
@@ -28,7 +28,8 @@ def env_step(x, u, pg, w_x, w_p, w_d, c, lim, u_max, d, heave, heave_ahead, nois
     acceleration [m/s^2]; heave (2, B): true [z_winch, zdot_winch] at the step's end; heave_ahead
     (0 or 1, B): z_winch one step later (the forward-difference rate); noise (0 or 2, B),
     ref (0 or 2, B), preview (P, B): the sources' current samples; dt [s]; reward_threshold,
-    slopes (2, 2), offsets (2, 1): eq. (26) as in ``ahc.envs.reward``. Scalars and arrays share
+    slopes (2, 2), offsets (2, 1): eq. (26) as in ``ahc.envs.reward``; reward_scale [m]: > 0 gives
+    the squared reward -(e / reward_scale)^2 instead (``ahc.envs.reward.squared_reward``). Scalars and arrays share
     x's dtype. Loops run over the batch, one row at a time, so that they vectorise.
     """
     n, batch = pg.shape[0], x.shape[1]
@@ -67,9 +68,14 @@ def env_step(x, u, pg, w_x, w_p, w_d, c, lim, u_max, d, heave, heave_ahead, nois
         for b in range(batch):
             z_w[b] -= r[b]
             zdot_w[b] -= rdot[b]
-    for b in range(batch):
-        e, edot = abs(z_w[b] + z[b]), abs(zdot_w[b] + zdot[b])
-        reward_out[b] = (o0 + s00 * e + s01 * edot) if e <= reward_threshold else (o1 + s10 * e + s11 * edot)
+    if reward_scale > 0:
+        for b in range(batch):
+            e = (z_w[b] + z[b]) / reward_scale
+            reward_out[b] = -e * e
+    else:
+        for b in range(batch):
+            e, edot = abs(z_w[b] + z[b]), abs(zdot_w[b] + zdot[b])
+            reward_out[b] = (o0 + s00 * e + s01 * edot) if e <= reward_threshold else (o1 + s10 * e + s11 * edot)
     if noise.shape[0]:
         n_z, n_zdot = noise[0], noise[1]
         for b in range(batch):

@@ -3,7 +3,8 @@
 Time alignment: the observation at step k is what sensors measure at t_k = k dt,
 [z_w(t_k), zdot_w(t_k), z_winch(t_k), zdot_winch(t_k)] (eq. 24), with measurement noise on the
 first two. The action u_p,k is held over [t_k, t_{k+1}) and the reward of the transition (eq. 26)
-is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced.
+is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced
+(``env.reward``: eq. 26, or the squared error scaled by ``env.reward_scale``).
 With a reference (a commanded payload offset r(t), e.g. offset tracking) the observation carries
 z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
 computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(..., preview=)`)
@@ -21,7 +22,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from ahc.envs.reward import compensation_reward
+from ahc.envs.reward import REWARDS, compensation_reward, squared_reward
 from ahc.envs.sources import HeaveSource, SignalSource
 from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 
@@ -42,7 +43,9 @@ class EnvConfig:
     'forward_difference' ((z[k+1]-z[k])/dt as the paper's code observed: half a step of future);
     kernel: how a step is computed, 'numba' (one compiled loop, CPU only; ahc.envs.fused_step),
     'torch' (batched tensor operations, any device) or 'auto' (numba on CPU, else torch); the two
-    agree to rounding (tested).
+    agree to rounding (tested); reward: 'paper' (eq. 26) or 'squared' (-(e / reward_scale)^2, e the
+    compensated motion: its episode mean is the compensated mean square, what the heave compensation %
+    measures); reward_scale [m]: the squared reward's error scale.
     """
 
     dt: float = 0.1
@@ -52,9 +55,11 @@ class EnvConfig:
     initial_state: str = "paper"
     heave_rate: str = "analytic"
     kernel: str = "auto"
+    reward: str = "paper"
+    reward_scale: float = 0.05
 
     def __post_init__(self) -> None:
-        for key in ("dt", "u_max"):
+        for key in ("dt", "u_max", "reward_scale"):
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"env.{key} must be a finite number > 0, got {value!r}")
@@ -70,6 +75,8 @@ class EnvConfig:
             raise ValueError(f"env.heave_rate must be one of {HEAVE_RATES}, got {self.heave_rate!r}")
         if self.kernel not in KERNELS:
             raise ValueError(f"env.kernel must be one of {KERNELS}, got {self.kernel!r}")
+        if self.reward not in REWARDS:
+            raise ValueError(f"env.reward must be one of {REWARDS}, got {self.reward!r}")
 
 
 @dataclass
@@ -141,7 +148,8 @@ class HeaveCompensationEnv(EnvBase):
             real = torch.empty((), dtype=dtype).numpy().dtype.type  # the kernel's scalars in the env's dtype
             maps = [t.numpy() for t in self.stepper.held_maps()]
             self._numba = (fused_step.env_step, maps, *map(real, (winch.x_p_max, config.u_max, config.dt)),
-                           real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)])
+                           real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)],
+                           real(config.reward_scale if config.reward == "squared" else 0.0))
         self.rng = torch.Generator()
         self.n_preview = int(getattr(heave, "preview_channels", 0))
         self._make_specs(batch_size)
@@ -222,7 +230,10 @@ class HeaveCompensationEnv(EnvBase):
         self._now.x = self.stepper.step(x, u, None if d is None else d[0])
         out = self._observe(truncated, heave)
         x, ref = self._now.x, out.get("reference").T
-        out.set("reward", compensation_reward(x[:, 3] + heave[0] - ref[0], x[:, 2] + heave[1] - ref[1])[:, None])
+        e = x[:, 3] + heave[0] - ref[0]
+        r = (squared_reward(e, self.config.reward_scale) if self.config.reward == "squared"
+             else compensation_reward(e, x[:, 2] + heave[1] - ref[1]))
+        out.set("reward", r[:, None])
         return out
 
     def _step_proc_data(self, next_tensordict_out: TensorDictBase) -> TensorDictBase:
@@ -236,7 +247,7 @@ class HeaveCompensationEnv(EnvBase):
                     truncated: torch.Tensor) -> TensorDict:
         """The step from states x (B, 4) under u (B,) by the compiled kernel; the envs' clocks have
         already advanced, so the sources' current samples are those at the step's end."""
-        kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes) = self._numba
+        kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes), reward_scale = self._numba
         b, f, none = self.batch_size[0], self.dtype, self._none
 
         def now(buffer: torch.Tensor | None):  # (channels, B) numpy view of the current samples, or the stand-in
@@ -250,7 +261,8 @@ class HeaveCompensationEnv(EnvBase):
         held_d = none if d is None else d.numpy()  # read before the clocks advanced: held over the step
         kernel(x.T.contiguous().numpy(), u.contiguous().numpy(), pg, w_x, w_p, w_d, c, lim, u_max, held_d,
                heave.numpy(), ahead, now(self._noise), none if self._ref is None else ref.numpy(),
-               now(self._preview), dt, threshold, slopes, offsets, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
+               now(self._preview), dt, threshold, slopes, offsets, reward_scale, x_out.numpy(), obs.numpy(),
+               reward.view(-1).numpy())
         self._now.x = x_out.T
         return TensorDict(
             {"observation": obs.T, "winch_state": self._now.x, "heave": heave.T, "time": self._time(),

@@ -1,4 +1,4 @@
-"""Reward of the paper, eq. (26)."""
+"""Rewards of a transition: the paper's eq. (26) and a squared-error alternative (``env.reward``)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ import functools
 
 import torch
 
+#: ``env.reward`` options: eq. (26) of the paper, or -(e / env.reward_scale)^2.
+REWARDS = ("paper", "squared")
 #: Compensated-motion threshold of eq. (26) [m].
 REWARD_THRESHOLD = 0.05
 # Both branches of eq. (26) as one affine map of (e, edot): rows "e <= 0.05" and "e > 0.05".
@@ -27,3 +29,13 @@ def compensation_reward(compensated: torch.Tensor, compensated_rate: torch.Tenso
     err = torch.stack([compensated.reshape(-1), compensated_rate.reshape(-1)]).abs_()  # (2, N)
     branches = torch.addmm(*reward_coefficients(err.dtype, err.device), err)
     return torch.where(err[0] <= REWARD_THRESHOLD, branches[0], branches[1]).reshape(compensated.shape)
+
+
+def squared_reward(compensated: torch.Tensor, scale: float) -> torch.Tensor:
+    """r = -(e / scale)^2, e = z_w + z_winch [m], scale [m]. An episode's mean reward is
+    -(compensated RMS / scale)^2: the reward ranks policies as the heave compensation % does. Eq. (26)
+    is linear in |e| on either side of 0.05 m and pays +1 at zero error, so it prefers one large error
+    to the same error spread, which the squared error prefers: for an error the rope-speed limit makes
+    unavoidable, 0.2 m at one step and none at the next, or 0.1 m at both, score -1 and -2 by
+    eq. (26) and -16 and -8 here (scale 0.05 m)."""
+    return -(compensated / scale).square()

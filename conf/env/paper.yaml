@@ -4,6 +4,8 @@
 # (at rest with the holding pressure). heave_rate: analytic (the true rate at t_k, default) |
 # forward_difference (as the paper's code observed it: half a step of future).
 # kernel: auto (numba on CPU, else torch) | numba (one compiled loop per step, CPU) | torch.
+# reward: paper (eq. 26, the default) | squared (-(e / reward_scale)^2 of the compensated motion e:
+# ranks policies as the compensation % does; docs/environment.md).
 dt: 0.1
 n_substeps: 10
 u_max: 10.0
@@ -11,3 +13,5 @@ episode_steps: 3000
 initial_state: paper
 heave_rate: analytic
 kernel: auto
+reward: paper
+reward_scale: 0.05
