@@ -26,18 +26,6 @@ def _env(batch=2, steps=50, random_window=False, **kw):
     return HeaveCompensationEnv(RecordedHeave(z, zdot, 0.1, random_window), cfg, batch_size=batch, **kw)
 
 
-@pytest.mark.parametrize("kernel", ["numba", "torch"])
-def test_relative_reward_scales_by_the_episode_heave_rms(kernel):
-    """env.reward=relative: r = -(e / (reward_scale * rms))^2 with rms the episode's heave RMS, here
-    that of 0.3 sin(0.6 t) over 31.4 s (three periods): 0.3 / sqrt(2) analytically."""
-    env = _env(batch=1, steps=314, reward="relative", reward_scale=0.05, initial_state="zero", kernel=kernel, seed=0)
-    td = env.rollout(314, policy=lambda td: td.set("action", torch.full((1, 1), 0.4)), break_when_any_done=False)
-    nxt = td["next"]
-    e = nxt["winch_state"][..., 3] + nxt["heave"][..., 0]
-    expected = -(e / (0.05 * 0.3 / math.sqrt(2))) ** 2
-    torch.testing.assert_close(nxt["reward"][..., 0], expected, rtol=1e-2, atol=0.0)
-
-
 def test_check_env_specs():
     check_env_specs(_env(batch=4, random_window=True, seed=0))
 
@@ -225,7 +213,7 @@ def test_episode_longer_than_record_and_mismatched_dt_are_refused():
 
 
 @pytest.mark.parametrize("dtype,tol,reward", [(torch.float64, 1e-12, "paper"), (torch.float32, 1e-4, "paper"),
-                                               (torch.float64, 1e-12, "squared"), (torch.float64, 1e-12, "relative")])
+                                               (torch.float64, 1e-12, "squared")])
 def test_the_compiled_step_equals_the_torch_step(dtype, tol, reward):
     """env.kernel numba (the CPU default) against torch, with every source, a heave preview, the
     forward-difference rate, clipped actions and a partial reset (per-env clocks)."""

@@ -28,9 +28,9 @@ def env_step(x, u, pg, w_x, w_p, w_d, c, lim, u_max, d, heave, heave_ahead, nois
     acceleration [m/s^2]; heave (2, B): true [z_winch, zdot_winch] at the step's end; heave_ahead
     (0 or 1, B): z_winch one step later (the forward-difference rate); noise (0 or 2, B),
     ref (0 or 2, B), preview (P, B): the sources' current samples; dt [s]; reward_threshold,
-    slopes (2, 2), offsets (2, 1): eq. (26) as in ``ahc.envs.reward``; reward_scale (0 or B,) [m]: if
-    given, the squared reward -(e / reward_scale[b])^2 instead (``ahc.envs.reward.squared_reward``).
-    Scalars and arrays share x's dtype. Loops run over the batch, one row at a time, so that they vectorise.
+    slopes (2, 2), offsets (2, 1): eq. (26) as in ``ahc.envs.reward``; reward_scale [m]: > 0 gives
+    the squared reward -(e / reward_scale)^2 instead (``ahc.envs.reward.squared_reward``). Scalars and arrays share
+    x's dtype. Loops run over the batch, one row at a time, so that they vectorise.
     """
     n, batch = pg.shape[0], x.shape[1]
     ub, p0 = np.empty(batch, dtype=x.dtype), np.empty(batch, dtype=x.dtype)
@@ -68,9 +68,9 @@ def env_step(x, u, pg, w_x, w_p, w_d, c, lim, u_max, d, heave, heave_ahead, nois
         for b in range(batch):
             z_w[b] -= r[b]
             zdot_w[b] -= rdot[b]
-    if reward_scale.shape[0]:
+    if reward_scale > 0:
         for b in range(batch):
-            e = (z_w[b] + z[b]) / reward_scale[b]
+            e = (z_w[b] + z[b]) / reward_scale
             reward_out[b] = -e * e
     else:
         for b in range(batch):

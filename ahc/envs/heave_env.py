@@ -4,8 +4,7 @@ Time alignment: the observation at step k is what sensors measure at t_k = k dt,
 [z_w(t_k), zdot_w(t_k), z_winch(t_k), zdot_winch(t_k)] (eq. 24), with measurement noise on the
 first two. The action u_p,k is held over [t_k, t_{k+1}) and the reward of the transition (eq. 26)
 is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced
-(``env.reward``: eq. 26, or the squared error scaled by ``env.reward_scale`` [m] or by that fraction of
-the episode's heave RMS).
+(``env.reward``: eq. 26, or the squared error scaled by ``env.reward_scale``).
 With a reference (a commanded payload offset r(t), e.g. offset tracking) the observation carries
 z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
 computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(..., preview=)`)
@@ -23,7 +22,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from ahc.envs.reward import RELATIVE_FLOOR, REWARDS, compensation_reward, squared_reward
+from ahc.envs.reward import REWARDS, compensation_reward, squared_reward
 from ahc.envs.sources import HeaveSource, SignalSource
 from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 
@@ -44,11 +43,9 @@ class EnvConfig:
     'forward_difference' ((z[k+1]-z[k])/dt as the paper's code observed: half a step of future);
     kernel: how a step is computed, 'numba' (one compiled loop, CPU only; ahc.envs.fused_step),
     'torch' (batched tensor operations, any device) or 'auto' (numba on CPU, else torch); the two
-    agree to rounding (tested); reward: 'paper' (eq. 26), 'squared' (-(e / s)^2, e the compensated
-    motion, s = reward_scale [m]: its episode mean is the compensated mean square, what the heave
-    compensation % measures) or 'relative' (s = reward_scale times the RMS of the env's heave window
-    over its episode, at least 1 mm: the episode mean is -((1 - compensation) / reward_scale)^2 whatever
-    the sea); reward_scale: [m] for 'squared', a fraction for 'relative'.
+    agree to rounding (tested); reward: 'paper' (eq. 26) or 'squared' (-(e / reward_scale)^2, e the
+    compensated motion: its episode mean is the compensated mean square, what the heave compensation %
+    measures); reward_scale [m]: the squared reward's error scale.
     """
 
     dt: float = 0.1
@@ -151,7 +148,8 @@ class HeaveCompensationEnv(EnvBase):
             real = torch.empty((), dtype=dtype).numpy().dtype.type  # the kernel's scalars in the env's dtype
             maps = [t.numpy() for t in self.stepper.held_maps()]
             self._numba = (fused_step.env_step, maps, *map(real, (winch.x_p_max, config.u_max, config.dt)),
-                           real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)])
+                           real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)],
+                           real(config.reward_scale if config.reward == "squared" else 0.0))
         self.rng = torch.Generator()
         self.n_preview = int(getattr(heave, "preview_channels", 0))
         self._make_specs(batch_size)
@@ -171,9 +169,6 @@ class HeaveCompensationEnv(EnvBase):
         self._preview = None if not self.n_preview else torch.zeros(
             self._n_heave, self.n_preview, b, dtype=dtype, device=dev)
         self._no_ref = torch.zeros(2, b, dtype=dtype, device=dev)
-        # the squared rewards' error scale per env [m] (set at reset for 'relative'); None: eq. (26)
-        self._reward_scale = None if config.reward == "paper" else torch.full(
-            (b,), config.reward_scale, dtype=dtype, device=dev)
         self._none = torch.zeros(0, b, dtype=dtype, device=dev).numpy() if self._numba else None  # absent source
         self.set_seed(secrets.randbits(32) if seed is None else seed)  # leaves torch's global RNG alone
 
@@ -236,8 +231,8 @@ class HeaveCompensationEnv(EnvBase):
         out = self._observe(truncated, heave)
         x, ref = self._now.x, out.get("reference").T
         e = x[:, 3] + heave[0] - ref[0]
-        r = (compensation_reward(e, x[:, 2] + heave[1] - ref[1]) if self._reward_scale is None
-             else squared_reward(e, self._reward_scale))
+        r = (squared_reward(e, self.config.reward_scale) if self.config.reward == "squared"
+             else compensation_reward(e, x[:, 2] + heave[1] - ref[1]))
         out.set("reward", r[:, None])
         return out
 
@@ -252,7 +247,7 @@ class HeaveCompensationEnv(EnvBase):
                     truncated: torch.Tensor) -> TensorDict:
         """The step from states x (B, 4) under u (B,) by the compiled kernel; the envs' clocks have
         already advanced, so the sources' current samples are those at the step's end."""
-        kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes) = self._numba
+        kernel, (pg, w_x, w_p, w_d, c), lim, u_max, dt, threshold, (offsets, slopes), reward_scale = self._numba
         b, f, none = self.batch_size[0], self.dtype, self._none
 
         def now(buffer: torch.Tensor | None):  # (channels, B) numpy view of the current samples, or the stand-in
@@ -266,8 +261,7 @@ class HeaveCompensationEnv(EnvBase):
         held_d = none if d is None else d.numpy()  # read before the clocks advanced: held over the step
         kernel(x.T.contiguous().numpy(), u.contiguous().numpy(), pg, w_x, w_p, w_d, c, lim, u_max, held_d,
                heave.numpy(), ahead, now(self._noise), none if self._ref is None else ref.numpy(),
-               now(self._preview), dt, threshold, slopes, offsets,
-               none[:, 0] if self._reward_scale is None else self._reward_scale.numpy(), x_out.numpy(), obs.numpy(),
+               now(self._preview), dt, threshold, slopes, offsets, reward_scale, x_out.numpy(), obs.numpy(),
                reward.view(-1).numpy())
         self._now.x = x_out.T
         return TensorDict(
@@ -288,9 +282,6 @@ class HeaveCompensationEnv(EnvBase):
         n, gen, dev = len(ids), self.rng, self.device
         z, zdot, *preview = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
         self._store(self._heave, ids, torch.stack([z, zdot], dim=-1))
-        if self.config.reward == "relative":
-            rms = z[:, : self.config.episode_steps + 1].square().mean(dim=1).sqrt().clamp_min(RELATIVE_FLOOR)
-            self._reward_scale[ids.to(self.device)] = (self.config.reward_scale * rms).to(self.device, self.dtype)
         if self._preview is not None:
             self._store(self._preview, ids, preview[0])
         if self._noise is not None:

@@ -6,11 +6,8 @@ import functools
 
 import torch
 
-#: ``env.reward`` options: eq. (26) of the paper; -(e / s)^2 with s = env.reward_scale [m] ('squared') or
-#: s = env.reward_scale times the RMS of the episode's heave window ('relative').
-REWARDS = ("paper", "squared", "relative")
-#: 'relative': the least heave RMS the scale is taken from [m] (a calm or zero record).
-RELATIVE_FLOOR = 1e-3
+#: ``env.reward`` options: eq. (26) of the paper, or -(e / env.reward_scale)^2.
+REWARDS = ("paper", "squared")
 #: Compensated-motion threshold of eq. (26) [m].
 REWARD_THRESHOLD = 0.05
 # Both branches of eq. (26) as one affine map of (e, edot): rows "e <= 0.05" and "e > 0.05".
@@ -34,8 +31,8 @@ def compensation_reward(compensated: torch.Tensor, compensated_rate: torch.Tenso
     return torch.where(err[0] <= REWARD_THRESHOLD, branches[0], branches[1]).reshape(compensated.shape)
 
 
-def squared_reward(compensated: torch.Tensor, scale: float | torch.Tensor) -> torch.Tensor:
-    """r = -(e / scale)^2, e = z_w + z_winch [m], scale [m] (a number, or one per element). An episode's mean reward is
+def squared_reward(compensated: torch.Tensor, scale: float) -> torch.Tensor:
+    """r = -(e / scale)^2, e = z_w + z_winch [m], scale [m]. An episode's mean reward is
     -(compensated RMS / scale)^2: the reward ranks policies as the heave compensation % does. Eq. (26)
     is linear in |e| on either side of 0.05 m and pays +1 at zero error, so it prefers one large error
     to the same error spread, which the squared error prefers: for an error the rope-speed limit makes
