@@ -1,10 +1,10 @@
 """Benchmark: training speed of our DDPG (`ahc.agents.training.Trainer`) against Stable-Baselines3's DDPG.
 
     .venv/bin/python bench/train_speed.py [--minutes 3] [--seed 0] [--trainers ours,sb3] [--agent ddpg]
-        [--settle-s 5] [--eval-every 30] [agent.KEY=VALUE | train.KEY=VALUE ...]
+        [--settle-s 5] [--eval-every 30] [--threads 1] [agent.KEY=VALUE | train.KEY=VALUE ...]
 
-Each trainer gets ``--minutes`` of training wall time (one torch thread) on the paper's moderate-sea
-training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
+Each trainer gets ``--minutes`` of training wall time (``--threads`` torch threads, default 1) on the
+paper's moderate-sea training env (a pool of 16 x 3000 s histories, EnvConfig() defaults) with the paper's DDPG settings
 (AgentConfig() defaults, one gradient update per env step, TrainConfig().init_random_frames = 800 uniform
 random steps first); ours can take another entry of the ``agent`` config group instead (``--agent
 ddpg_error``, the shipped policy's setting), SB3 always has the paper's. Every
@@ -225,6 +225,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-every", type=float, default=30.0, help="training time between evaluations [s]")
     parser.add_argument("--trainers", default="ours,sb3", help="comma-separated: ours, sb3")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads of both trainers (this CPU: 2 cores)")
     parser.add_argument("--agent", default="ddpg", help="our agent: an entry of conf/agent (ddpg: the paper's)")
     parser.add_argument("overrides", nargs="*",
                         help="Hydra overrides of our agent and trainer, e.g. agent.tau=0.002 train.utd_ratio=0.5")
@@ -233,7 +234,9 @@ def main() -> None:
     parser.add_argument("--sb3-qf", default="96,512", type=lambda s: [int(v) for v in s.split(",")],
                         help="SB3 critic hidden layers (see the module docstring)")
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    if args.threads < 1:
+        raise SystemExit(f"train_speed.py: --threads must be >= 1, got {args.threads}")
+    torch.set_num_threads(args.threads)
     trainers = [t.strip() for t in args.trainers.split(",")]
     if "sb3" in trainers:
         try:
@@ -255,7 +258,7 @@ def main() -> None:
         print(f"{'train_min':>9} {'env_steps':>9} {'updates':>8} {'comp_pct':>8}")
         for t, steps, updates, pct in clock.rows:
             print(f"{t / 60:9.2f} {steps:9d} {updates:8d} {pct:8.3f}")
-    print(f"\nsummary (torch threads 1, {args.minutes} min per trainer, seed {args.seed})")
+    print(f"\nsummary (torch threads {args.threads}, {args.minutes} min per trainer, seed {args.seed})")
     print(f"{'trainer':<28} {'train_s':>7} {'eval_s':>6} {'env_steps':>9} {'updates':>8} {'updates/s':>9} "
           f"{'steps/s':>8} {'final_pct':>9} {'best_pct':>8} {'min_to_98.5':>11}")
     for name, clock in results.items():
