@@ -25,7 +25,7 @@ train:
   envs: 8
   total_frames: 450000  # the paper: 150 episodes x 3000 steps
   frames_per_batch: 800
-  init_random_frames: 800 # uniform random actions first: one batch (docs/training.md; 2000 before session 6)
+  init_random_frames: 800  # uniform random actions first: one batch (2000 before session 6; docs/training.md)
   utd_ratio: 1.0        # gradient updates per collected transition
   pool_records: 16      # training histories (the paper: one of 300 s)
   pool_duration: 3000.0
