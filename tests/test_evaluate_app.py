@@ -84,6 +84,18 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
     assert row["compensation_pct"] > 96
 
 
+def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_one(tmp_path):
+    # the slight sea (3 cm RMS heave) with the low noise: SNR 16.5 dB, the noise matters most there.
+    # 10000 s histories (docs/training.md): ddpg_noise 95.2 %, ddpg 75.1 %; on this 400 s one 94.4 and 68.3 %
+    pct = {}
+    for controller in ("ddpg", "ddpg_noise"):
+        proc, out = _run(tmp_path, f"controller={controller}", "scenario=noise_low", "sea_state=slight",
+                         "traces=false", name=controller)
+        assert proc.returncode == 0, proc.stderr
+        pct[controller] = pd.read_csv(out / "metrics.csv").iloc[0]["compensation_pct"]
+    assert pct["ddpg_noise"] > 90 and pct["ddpg"] < pct["ddpg_noise"] - 10
+
+
 @pytest.mark.parametrize(
     "override,message",
     [
@@ -95,7 +107,8 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
         ("settle_s=-1", "settle_s must be a finite number >= 0 s, got -1"),
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
-        ("controller=policy controller.path=builtin:nope", "unknown builtin policy 'nope'; available: ['ddpg']"),
+        ("controller=policy controller.path=builtin:nope",
+         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
     ],
 )
