@@ -1,8 +1,8 @@
 """Distil the perfect-preview MPC into the preview actor's network by behaviour cloning.
 
-A probe for docs/optimal.md ("Imitating the MPC"): can the network of ``ahc-train agent=td3_error
-preview=perfect`` represent the near-optimal preview law, and does a training set from one sea teach
-it for the others? Run from the repository root::
+A probe for docs/optimal.md ("A longer discount, a larger budget, and imitating the MPC"): can the
+network of ``ahc-train agent=td3_error preview=perfect`` represent the near-optimal preview law, and
+does a training set from one sea teach it for the others? Run from the repository root::
 
     .venv/bin/python scripts/imitate_mpc.py --sea moderate [--gain 1 3.5] [--records 16]
         [--duration 1000] [--epochs 40] [--seed 0] [--out runs/imitate/moderate]
@@ -32,14 +32,15 @@ from omegaconf import OmegaConf
 
 from ahc.agents.export import export_policy
 from ahc.agents.networks import DeterministicPolicy, make_actor
-from ahc.config import build_heave_model, build_oracle, build_preview, build_sea_states, build_winch, to_dict
+from ahc.config import (
+    build_env_config, build_heave_model, build_oracle, build_preview, build_sea_states, build_seeds, build_winch,
+    to_dict,
+)
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
 from ahc.evaluation.harness import (
     Scenario, exogenous, metrics_table, run_actor, run_mpc, signals, synthetic_heave, with_oracle,
 )
 from ahc.runinfo import atomic_write_csv, write_run_record
-
-DT, N_SUBSTEPS, U_MAX, SETTLE_S = 0.1, 10, 10.0, 5.0
 
 
 def observations(exo, states: np.ndarray, preview) -> np.ndarray:
@@ -62,7 +63,7 @@ def main() -> None:
     torch.set_num_threads(1)
     torch.manual_seed(args.seed)
     with initialize_config_module("ahc.conf", version_base="1.3"):
-        cfg = compose("train", overrides=["preview=perfect", f"seed={args.seed}"])
+        cfg = compose("train", overrides=["preview=perfect", f"seed={args.seed}", "final.seeds=[2000,2001]"])
     seas = build_sea_states(cfg.sea_state)
     if args.sea not in seas:
         raise SystemExit(f"--sea {args.sea!r}: must be one of {list(seas)}")
@@ -73,24 +74,25 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     write_run_record(out, OmegaConf.create({"args": {k: (str(v) if isinstance(v, Path) else v)
                                                      for k, v in vars(args).items()}, "train": cfg}), args.seed)
-    winch, preview = build_winch(cfg.winch), build_preview(cfg.preview)
+    winch, preview, env = build_winch(cfg.winch), build_preview(cfg.preview), build_env_config(cfg.env)
+    dt, u_max, settle_s = env.dt, env.u_max, float(cfg.settle_s)
     models = {name: build_heave_model(sea, cfg.ship, to_dict(cfg.waves)) for name, sea in seas.items()}
 
-    records = models[args.sea].sample(args.records, args.duration, DT, torch.Generator().manual_seed(args.seed),
+    records = models[args.sea].sample(args.records, args.duration, dt, torch.Generator().manual_seed(args.seed),
                                       dtype=torch.float64)
     gain = np.exp(np.random.default_rng(args.seed + 1).uniform(math.log(lo), math.log(hi), (args.records, 1)))
     exo = exogenous([args.sea] * args.records, list(range(args.records)), records.z.numpy() * gain,
-                    records.zdot.numpy() * gain, DT, DT)
+                    records.zdot.numpy() * gain, dt, dt)
     start = time.perf_counter()
-    expert = run_mpc(ModelPredictiveController(MPCConfig(horizon=50, dt=DT, u_max=U_MAX), winch), exo, winch,
-                     N_SUBSTEPS)
+    expert = run_mpc(ModelPredictiveController(MPCConfig(horizon=50, dt=dt, u_max=u_max), winch), exo, winch,
+                     env.n_substeps)
     print(f"MPC on {args.records} x {args.duration:g} s: {time.perf_counter() - start:.0f} s; swash at its "
           f"limit {100 * np.mean(np.abs(expert.states[..., 0]) > 0.999):.2f} % of the steps", flush=True)
 
     n_obs = 4 + preview.steps
     x = torch.as_tensor(observations(exo, expert.states, preview).reshape(-1, n_obs), dtype=torch.float32)
     y = torch.as_tensor(expert.actions.reshape(-1, 1), dtype=torch.float32)
-    actor = make_actor(U_MAX, args.obs_scale, n_obs=n_obs, features="error", bias=True, out_init=3e-3)
+    actor = make_actor(u_max, args.obs_scale, n_obs=n_obs, features="error", bias=True, out_init=3e-3)
     net = actor[0].module
     opt = torch.optim.Adam(net.parameters(), 1e-3)
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(opt, args.epochs)
@@ -98,7 +100,7 @@ def main() -> None:
     for epoch in range(args.epochs):
         total = 0.0
         for idx in torch.randperm(len(x)).split(512):
-            loss = (U_MAX * torch.tanh(net(x[idx])) - y[idx]).square().mean()
+            loss = (u_max * torch.tanh(net(x[idx])) - y[idx]).square().mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -108,14 +110,15 @@ def main() -> None:
         print(f"epoch {epoch}: mse {total / len(x):.4g}", flush=True)
     atomic_write_csv(out / "fit.csv", pd.DataFrame(fit))
 
-    policy = DeterministicPolicy.from_actor(actor, U_MAX)
-    export_policy(policy, out / "policy", {"dt": DT, "n_substeps": N_SUBSTEPS, "u_max": U_MAX, "agent": "bc_mpc",
+    policy = DeterministicPolicy.from_actor(actor, u_max)
+    export_policy(policy, out / "policy", {"dt": dt, "n_substeps": env.n_substeps, "u_max": u_max, "agent": "bc_mpc",
                                            "trained_on": args.sea, "pool_scale": [lo, hi], "seed": args.seed,
                                            "heave_rate": "analytic", "preview": preview.to_dict()})
-    final = exogenous(*synthetic_heave(models, [2000, 2001], 10000.0, DT, DT), DT, DT)
-    rollout = run_actor(policy, final, winch, N_SUBSTEPS, U_MAX, preview=preview)
-    table = metrics_table(final, signals(final, rollout), "bc_mpc", Scenario(), winch, U_MAX, SETTLE_S)
-    table = with_oracle(table, final, build_oracle(cfg.oracle, DT, U_MAX, SETTLE_S), winch)
+    seeds = build_seeds(cfg.final.seeds, "final.seeds")
+    final = exogenous(*synthetic_heave(models, seeds, float(cfg.final.duration), dt, dt), dt, dt)
+    rollout = run_actor(policy, final, winch, env.n_substeps, u_max, preview=preview)
+    table = metrics_table(final, signals(final, rollout), "bc_mpc", Scenario(), winch, u_max, settle_s)
+    table = with_oracle(table, final, build_oracle(cfg.oracle, dt, u_max, settle_s), winch)
     atomic_write_csv(out / "metrics.csv", table)
     print(table.groupby("sea_state", sort=False)[["compensation_pct", "oracle_pct"]].mean().round(2).to_string())
 
