@@ -12,9 +12,11 @@ from ahc.controllers import CONTROLLERS, LinearLaw
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
 from ahc.envs.heave_env import EnvConfig
 from ahc.evaluation.harness import Scenario
+from ahc.evaluation.traces import TraceSelection
 from ahc.ocean.rao import load_rao
 from ahc.ocean.ship_motion import CraneGeometry, WinchHeaveModel
 from ahc.ocean.spectra import SeaState
+from ahc.ocean.waves import WavesConfig
 from ahc.optimal.oracle import OracleConfig
 from ahc.prediction.autoregressive import ARConfig
 from ahc.prediction.preview import PreviewConfig
@@ -22,8 +24,6 @@ from ahc.signals import BandLimitedSignal, FlatSpectrum, OffsetProfile
 from ahc.winch import WinchParams
 
 T = TypeVar("T")
-#: ``waves`` keys that shape the components (the others, duration and dt, shape the records).
-_SYNTHESIS_KEYS = ("n_components", "repeat_period", "omega_min", "omega_max", "jitter")
 
 
 def to_dict(node: Any) -> dict:
@@ -67,15 +67,19 @@ def build_sea_states(node: Mapping) -> dict[str, SeaState]:
     return states
 
 
+def build_waves(node: Mapping) -> WavesConfig:
+    """The ``waves`` group (`WavesConfig`): each key checked, the offending one named."""
+    return build(WavesConfig, node, "waves")
+
+
 def build_heave_model(sea_state: SeaState, ship: Mapping, waves: Mapping) -> WinchHeaveModel:
     """The winch-heave model of one sea state from the ``ship`` and ``waves`` groups."""
-    ship, waves = to_dict(ship), to_dict(waves)
+    ship = to_dict(ship)
     refuse_unknown(ship, ("rao", "heading_deg", "crane"), "ship")
-    refuse_unknown(waves, ("duration", "dt", *_SYNTHESIS_KEYS), "waves")
     crane = build(CraneGeometry, ship.get("crane", {}), "ship.crane")
-    synth = {k: waves[k] for k in _SYNTHESIS_KEYS if k in waves}
     return WinchHeaveModel(
-        sea_state, load_rao(ship.get("rao", "kcs")), float(ship.get("heading_deg", 135.0)), crane, **synth
+        sea_state, load_rao(ship.get("rao", "kcs")), float(ship.get("heading_deg", 135.0)), crane,
+        **build_waves(waves).synthesis(),
     )
 
 
@@ -147,6 +151,14 @@ def build_oracle(node: Mapping | None, dt: float, u_max: float, settle_s: float 
     if not enabled:
         return None
     return build(OracleConfig, {**values, "dt": dt, "u_max": u_max, "settle": settle_s}, "oracle")
+
+
+def build_traces(node: Mapping | bool) -> TraceSelection:
+    """What of the histories traces.rrd keeps (`TraceSelection`); ``traces=false`` (a bare bool) turns
+    it off, as it did before the keys existed."""
+    if isinstance(node, bool):
+        return TraceSelection(enabled=node)
+    return build(TraceSelection, node, "traces")
 
 
 def build_scenario(node: Mapping) -> Scenario:

@@ -11,13 +11,18 @@ defaults:
   - noise: none
   - disturbance: none
   - scenario: compensation
+  - logger: none       # mlflow | tensorboard | wandb | csv: also log metrics.csv's values (docs/tracking.md)
   - _self_
 
 seeds: [0]          # one realisation of sea, noise and disturbance per seed and sea state
 n_substeps: 1       # winch sub-steps per control step
 settle_s: 5.0       # s of start-up left out of every metric and the bound (the winch starts at rest while the
                     # ship is mid-wave; 0: score the whole history)
-traces: true        # write traces.rrd (Rerun)
+traces:             # traces.rrd (Rerun; docs/traces.md); traces=false: none
+  enabled: true
+  rate_hz: null     # samples per second kept (null: every record step, 1 / waves.dt); must divide 1 / waves.dt
+  window_s: null    # null: the whole history; or [[start, end], ...] s, negative from the end, end null = the end:
+                    # [[0, 600], [-600, null]] keeps the first and last 600 s
 threads: 2          # torch.set_num_threads
 skip_existing: false  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)
 oracle:             # the optimal bound (oracle_pct, fraction_of_oracle in metrics.csv; docs/optimal.md)

@@ -1,7 +1,8 @@
 # ahc-train: train an agent on one sea state (train.sea_state, the paper: moderate), select the policy
 # on held-out histories of every sea state, evaluate it on fresh ones. Outputs in the run directory:
 # learning_curve.csv, validation.csv, metrics.csv (final evaluation), policy/ (policy.pt2 + policy.json),
-# checkpoints/, logs/ (CSVLogger scalars), learning_curve.rrd.
+# checkpoints/, logs/ (CSVLogger scalars; logger=tensorboard | mlflow | wandb | none: docs/tracking.md),
+# learning_curve.rrd.
 defaults:
   - sea_state: paper
   - ship: kcs
@@ -12,6 +13,7 @@ defaults:
   - noise: none
   - disturbance: none
   - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
+  - logger: csv         # the scalars' tracker: csv (<run>/logs) | tensorboard | mlflow | wandb | none
   - _self_
 
 seed: 0

@@ -14,10 +14,14 @@ from ahc.config import (
     build_heave_model,
     build_noise,
     build_sea_states,
+    build_traces,
+    build_waves,
     build_winch,
 )
 from ahc.envs import EnvConfig, HeaveCompensationEnv, SyntheticHeave
+from ahc.evaluation.traces import TraceSelection
 from ahc.ocean import CraneGeometry
+from ahc.ocean.waves import WavesConfig
 from ahc.winch import WinchParams
 
 
@@ -31,6 +35,38 @@ def test_group_defaults_equal_the_dataclass_defaults(cfg):
     assert build_winch(cfg.winch) == WinchParams()
     assert build_env_config(cfg.env) == EnvConfig()
     assert build(CraneGeometry, cfg.ship.crane, "ship.crane") == CraneGeometry()
+    assert build_waves(cfg.waves) == WavesConfig()
+
+
+def test_the_evaluation_traces_keys_and_the_bare_bool():
+    with initialize_config_module(config_module="ahc.conf", version_base="1.3"):
+        evaluate = compose(config_name="evaluate")
+        off = compose(config_name="evaluate", overrides=["traces=false"])
+    assert build_traces(evaluate.traces) == TraceSelection()
+    assert build_traces(off.traces) == TraceSelection(enabled=False)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("dt", 0, "waves.dt must be a finite number > 0 s, got 0"),
+    ("dt", float("nan"), "waves.dt must be a finite number > 0 s, got nan"),
+    ("duration", -5.0, "waves.duration must be a finite number > 0 s"),
+    ("dt", 20000.0, r"waves.dt \(20000.0 s\) must not exceed waves.duration"),
+    ("duration", 100.05, r"waves.duration \(100.05 s, the repeat period\) must be a whole number of waves.dt"),
+    ("repeat_period", 0.0, "waves.repeat_period must be null or a finite number > 0 s"),
+    ("repeat_period", 33.33, r"waves.repeat_period \(33.33 s, the repeat period\) must be a whole number"),
+    ("n_components", 0, "waves.n_components must be null or an integer >= 1"),
+    ("n_components", 2.5, "waves.n_components must be null or an integer >= 1"),
+    ("omega_min", 3.0, "0 <= omega_min < omega_max"),
+    ("omega_min", float("inf"), "omega_min finite"),
+    ("jitter", "yes", "waves.jitter must be true or false"),
+    ("wave_height", 2.0, r"unknown key\(s\) \['wave_height'\] in 'waves'"),
+])
+def test_bad_waves_keys_are_named(cfg, key, value, message):
+    waves = {**cfg.waves, key: value}
+    if key == "omega_min":
+        waves["omega_max"] = 2.0 if value == 3.0 else float("inf")
+    with pytest.raises(ValueError, match=message):
+        build_waves(waves)
 
 
 def test_configs_build_a_working_env(cfg):

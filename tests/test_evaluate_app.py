@@ -105,6 +105,7 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("scenario=offset_tracking scenario.reference.ramp=0", "scenario.reference.ramp must be a finite number > 0"),
         ("seeds=[]", "seeds must be a non-empty list"),
         ("settle_s=-1", "settle_s must be a finite number >= 0 s, got -1"),
+        ("waves.dt=0", "waves.dt must be a finite number > 0 s, got 0"),
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope",

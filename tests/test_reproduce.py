@@ -22,3 +22,12 @@ def test_quick_reproduction_runs_the_whole_pipeline(tmp_path):
     report = (tmp_path / "report" / "report.md").read_text()
     assert "ddpg: ours - paper" in report and "pd: ours - paper" in report
     assert "![learning curves](figures/learning_curves.png)" in report
+    # what a newcomer sees: a line per stage, the training's bar (frames, ETA), the headline table at the end
+    stages = [line for line in proc.stdout.splitlines() if line.startswith("[stage ")]
+    assert [line.split("]")[0] for line in stages] == [
+        "[stage 1/4: train", "[stage 2/4: evaluate PD", "[stage 3/4: evaluate DDPG", "[stage 4/4: report"]
+    assert "/4000 [" in proc.stderr and "frame/s" in proc.stderr
+    tail = proc.stdout[proc.stdout.index("[done]"):]
+    table = pd.read_csv(tmp_path / "report" / "table_compensation.csv", dtype=str, keep_default_na=False)
+    assert all(row["slight"] in tail and row["controller"] in tail for _, row in table.iterrows())
+    assert f"report: {tmp_path / 'report' / 'report.md'}" in tail

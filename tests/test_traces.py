@@ -184,3 +184,60 @@ def test_concurrent_writes_from_threads_do_not_mix(tmp_path):
         back = read_traces(tmp_path / f"{i}.rrd")
         assert list(back) == [f"run_{i}/seed_{i}"]
         np.testing.assert_array_equal(back[f"run_{i}/seed_{i}"]["reward"], float(i))
+
+
+RECORD = np.arange(10001) * 0.1  # a 1000 s history on the 0.1 s record grid
+
+
+def test_the_selection_keeps_exactly_the_windows_and_rate_asked_for():
+    keep = tr.TraceSelection(rate_hz=2.0, window_s=[[0, 60], [-30, None]]).indices(RECORD)
+    t = RECORD[keep]
+    # by hand: 0, 0.5, ..., 60 s (121 samples) and 970, 970.5, ..., 1000 s (61 samples), on the 0.5 s grid
+    expected = np.concatenate([np.arange(121) * 0.5, 970 + np.arange(61) * 0.5])
+    np.testing.assert_allclose(t, expected, atol=1e-9)
+    assert np.all(np.isclose(np.diff(keep[:121]), 5))  # every fifth record sample, no filtering
+    whole = tr.TraceSelection().indices(RECORD)
+    np.testing.assert_array_equal(whole, np.arange(RECORD.size))
+
+
+def test_overlapping_windows_keep_their_union_once():
+    keep = tr.TraceSelection(window_s=[[100, 200], [150, 250], [-50, -10]]).indices(RECORD)
+    t = RECORD[keep]
+    assert t[0] == pytest.approx(100) and t[-1] == pytest.approx(990) and np.all(np.diff(t) > 0)
+    assert keep.size == 1501 + 401  # [100, 250] and [950, 990] at 10 Hz
+
+
+def test_a_windowed_evaluation_writes_only_the_window(tmp_path):
+    """ahc-evaluate's traces.rrd holds the asked window at the asked rate; metrics are unaffected."""
+    import subprocess
+    import sys
+
+    common = ["sea_state=moderate", "waves.duration=200", "oracle.enabled=false"]
+    runs = {}
+    for name, extra in {"full": [], "window": ["traces.window_s=[[10,20],[-5,null]]", "traces.rate_hz=2"]}.items():
+        out = tmp_path / name
+        proc = subprocess.run([sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={out}", *common, *extra],
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        runs[name] = (read_traces(out / "traces.rrd")["moderate/seed_0"], (out / "metrics.csv").read_text())
+    (full, metrics_full), (window, metrics_window) = runs["full"], runs["window"]
+    assert metrics_full == metrics_window
+    expected = np.concatenate([10 + np.arange(21) * 0.5, 195 + np.arange(11) * 0.5])
+    np.testing.assert_allclose(window[tr.TIME_KEY], expected, atol=1e-9)
+    at = np.rint(expected * 10).astype(int)  # the same samples as the full-rate trace
+    np.testing.assert_array_equal(window["z_winch"], full["z_winch"][at])
+
+
+@pytest.mark.parametrize("keys, message", [
+    ({"rate_hz": 3.0}, "traces.rate_hz = 3 Hz must divide the record rate 10 Hz"),
+    ({"rate_hz": 20.0}, "traces.rate_hz = 20 Hz must divide"),
+    ({"rate_hz": -1.0}, "traces.rate_hz must be null or a finite number > 0"),
+    ({"window_s": [[0, 2000]]}, r"traces.window_s\[0\].*within the history \[0, 1000\] s"),
+    ({"window_s": [[50, 40]]}, r"traces.window_s\[0\].*start < end"),
+    ({"window_s": [[0, 10], [5]]}, r"traces.window_s\[1\] must be \[start, end\]"),
+    ({"window_s": []}, "traces.window_s must be null or a non-empty list"),
+    ({"enabled": "yes"}, "traces.enabled must be true or false"),
+])
+def test_bad_trace_keys_are_named(keys, message):
+    with pytest.raises(ValueError, match=message):
+        tr.TraceSelection(**keys).indices(RECORD)

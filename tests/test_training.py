@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import onnxruntime
 import pandas as pd
 import pytest
 import torch
@@ -47,6 +48,15 @@ def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
     assert (metrics["controller"] == agent).all()
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert (meta["dt"], meta["n_substeps"], meta["u_max"], meta["agent"]) == (0.1, 10, 10.0, agent)
+    # policy.onnx, written once at the end, is the selected policy: onnxruntime gives the .pt2's actions
+    obs = np.random.default_rng(0).normal(0, 0.5, (64, 4)).astype(np.float32)
+    session = onnxruntime.InferenceSession(str(out / "policy" / "policy.onnx"), providers=["CPUExecutionProvider"])
+    pt2 = torch.export.load(out / "policy" / "policy.pt2").module()
+    with torch.no_grad():
+        np.testing.assert_allclose(session.run(["action"], {"observation": obs})[0], pt2(torch.from_numpy(obs)).numpy(),
+                                   atol=1e-5)
+    assert meta["onnx"]["n_obs"] == 4 and meta["frames"] == validation.loc[
+        validation["sea_state"] == "moderate"].sort_values("compensation_pct").iloc[-1]["frames"]
     # the evaluation app runs the exported policy and reproduces the training app's final numbers
     ev = subprocess.run(
         [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",

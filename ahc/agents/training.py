@@ -23,14 +23,14 @@ from torchrl.checkpoint import Checkpoint, GlobalRNGState, RunCheckpointer, Stop
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.envs import InitTracker, TransformedEnv
-from torchrl.record.loggers import CSVLogger
 
-from ahc.agents.export import export_policy
+from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
 from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
 from ahc.runinfo import atomic_write_csv
+from ahc.tracking import LoggerConfig, make_logger
 from ahc.winch import WinchParams
 
 #: What a transition keeps in the replay buffer.
@@ -105,13 +105,14 @@ class RunState:
 
 
 class Trainer:
-    """Trains ``agent`` in ``out`` (learning_curve.csv, validation.csv, policy/, checkpoints/, csv logs)."""
+    """Trains ``agent`` in ``out`` (learning_curve.csv, validation.csv, policy/, checkpoints/) and logs its
+    scalars to the tracker of ``tracking`` (the ``logger`` group; default: CSV in out/logs), ``self.logger``."""
 
     def __init__(
         self, agent: Agent, cfg: TrainConfig, env_cfg: EnvConfig, winch: WinchParams, pool: RecordedHeave,
         validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
         resume_path: Path | None = None, run_config: dict | None = None, preview: PreviewConfig | None = None,
-        settle_s: float = 0.0,
+        settle_s: float = 0.0, tracking: LoggerConfig = LoggerConfig(), run_name: str | None = None,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
@@ -121,7 +122,7 @@ class Trainer:
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
         )
-        self.logger = CSVLogger(exp_name="logs", log_dir=str(self.out))
+        self.logger = make_logger(tracking, self.out, run_name or self.out.name, app="ahc-train")  # None: none
         optional = {"alpha_optim": agent.alpha_optim} if agent.alpha_optim is not None else {
             "exploration": agent.exploration[1]}  # the OU / Gaussian noise module
         self.checkpoint = Checkpoint(
@@ -133,6 +134,10 @@ class Trainer:
             self.checkpoint, directory=self.out / "checkpoints", interval=cfg.checkpoint_every, keep_last=2,
             optional=("replay_buffer",), resume_path=resume_path,
         )
+
+    def _log(self, name: str, value: float) -> None:
+        if self.logger is not None:
+            self.logger.log_scalar(name, value, step=self.state.frames)
 
     def _env(self) -> TransformedEnv:
         env = HeaveCompensationEnv(
@@ -189,7 +194,8 @@ class Trainer:
         if score > self.state.best:
             self.state.best, self.state.best_frames = score, self.state.frames
             export_policy(self.agent.policy(), self.out / "policy",
-                          {**meta, "frames": self.state.frames, f"validation_{self.cfg.select_on}_pct": score})
+                          {**meta, "frames": self.state.frames, f"validation_{self.cfg.select_on}_pct": score},
+                          onnx=False)  # policy.onnx once, at the end of the run
         return score
 
     def run(self, meta: dict, progress: bool = True) -> RunState:
@@ -228,15 +234,14 @@ class Trainer:
                             self.state.updates += 1
                         owed -= int(owed)
                     for key, value in losses.items():
-                        self.logger.log_scalar(key, value, step=self.state.frames)
+                        self._log(key, value)
                     for row in episodes:
-                        self.logger.log_scalar("episode_reward", row["reward"], step=self.state.frames)
-                        self.logger.log_scalar("episode_compensation_pct", row["compensation_pct"],
-                                               step=self.state.frames)
+                        self._log("episode_reward", row["reward"])
+                        self._log("episode_compensation_pct", row["compensation_pct"])
                     due = self.state.frames - last_eval >= self.cfg.eval_every
                     if due or self.state.frames >= self.cfg.total_frames:
                         score = self._evaluate_and_select(meta)
-                        self.logger.log_scalar(f"validation_{self.cfg.select_on}_pct", score, step=self.state.frames)
+                        self._log(f"validation_{self.cfg.select_on}_pct", score)
                         last_eval = self.state.frames
                     if bar is not None:
                         bar.update(batch.numel())
@@ -250,6 +255,8 @@ class Trainer:
                         break
             self.checkpointer.save(self.state.frames, force=True)
             self._write_tables()
+            if (self.out / "policy" / PROGRAM).is_file():
+                export_onnx(self.out / "policy")
         finally:
             collector.shutdown()
             if bar is not None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import hydra
+import numpy as np
 import pandas as pd
 import torch
 from hydra.core.hydra_config import HydraConfig
@@ -23,7 +24,7 @@ from omegaconf import DictConfig
 
 from ahc.config import (
     build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
-    build_scenario, build_sea_states, build_seeds, build_winch, refuse_unknown, to_dict,
+    build_scenario, build_sea_states, build_seeds, build_traces, build_winch, refuse_unknown, to_dict,
 )
 from ahc.agents.export import BUILTIN, load_policy
 from ahc.evaluation.harness import (
@@ -32,7 +33,7 @@ from ahc.evaluation.harness import (
 )
 from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
-from ahc.ocean.recorded import load_heave_csv
+from ahc.ocean.recorded import load_heave_file
 from ahc.runinfo import atomic_write_csv, completed_run, write_run_record
 
 HEAVE_SOURCES = ("synthetic", "file")
@@ -80,7 +81,9 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     seeds = build_seeds(cfg.seeds, "seeds")
     t0 = time.perf_counter()
     if cfg.heave.source == "file":
-        h = load_heave_csv(cfg.heave.path, float(cfg.heave.dt), cfg.heave.rate)
+        h, report = load_heave_file(cfg.heave)
+        if report.gaps:
+            print(report)
         record_dt = h.dt
         z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, dt)
         seas, runs = (str(cfg.heave.name),) * len(seeds), tuple(seeds)
@@ -92,7 +95,10 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
     settle_s = cfg.settle_s
-    scored(settle_s, record_dt, (z.shape[1] - 1) // check_stride(record_dt, dt) + 1)  # before the runs
+    n_record = (z.shape[1] - 1) // check_stride(record_dt, dt) + 1
+    scored(settle_s, record_dt, n_record)  # before the runs
+    time_s = np.arange(n_record) * record_dt
+    kept = build_traces(cfg.traces).indices(time_s)  # a window outside the history is refused before the runs
     exo = exogenous(
         seas, runs, z, zdot, record_dt, dt,
         None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
@@ -105,8 +111,8 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
     return {
         "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario, settle_s),
-        "traces": trace_dict(exo, sig),
-        "time_s": (torch.arange(sig["z_winch"].shape[1], dtype=torch.float64) * record_dt).numpy(),
+        "traces": {label: {k: v[kept] for k, v in run.items()} for label, run in trace_dict(exo, sig).items()},
+        "time_s": time_s[kept],
         "elapsed_s": time.perf_counter() - t0,
     }
 
@@ -118,20 +124,25 @@ def main(cfg: DictConfig) -> None:
     if cfg.skip_existing and completed_run(out, cfg, "metrics.csv"):
         print(f"skipped: {out / 'metrics.csv'} exists from the same config")
         return
+    traces = build_traces(cfg.traces)
     write_run_record(out, cfg, build_seeds(cfg.seeds, "seeds")[0])
     result = evaluate(cfg, dict(hc.runtime.choices))
     # Traces and PSDs first, metrics.csv last: a run with metrics.csv is complete.
-    if cfg.traces:
+    if traces.enabled:
         write_traces(out / "traces.rrd", result["time_s"], result["traces"], recording_name=out.name)
     atomic_write_csv(out / "psd.csv", result["psd"])
     atomic_write_csv(out / "metrics.csv", result["metrics"])
+    # logger=mlflow | tensorboard | ...: one scalar per (sea_state, seed, metric), docs/tracking.md
+    from ahc.tracking import log_once, table_scalars
+
+    log_once(cfg.get("logger"), out, table_scalars(result["metrics"]), "ahc-evaluate", hparams=cfg)
     columns = ["sea_state", "seed", "controller", "scenario", "compensation_pct", "compensated_rms_m",
                "u_saturated_pct", "swash_saturated_pct"]
     columns += [c for c in ("tracking_rms_m", "snr_db", "oracle_pct", "fraction_of_oracle") if c in result["metrics"]]
     with pd.option_context("display.width", 200, "display.max_columns", 20):
         print(result["metrics"][columns].round(3).to_string(index=False))
     print(f"simulated in {result['elapsed_s']:.2f} s; results: {out / 'metrics.csv'}")
-    if cfg.traces:
+    if traces.enabled:
         print(f"traces: rerun {out / 'traces.rrd'}")
 
 

@@ -18,7 +18,7 @@ from omegaconf import DictConfig
 
 from ahc.config import build_heave_model, build_sea_states, build_winch, to_dict
 from ahc.evaluation.metrics import max_abs, rms
-from ahc.ocean.recorded import load_heave_csv
+from ahc.ocean.recorded import load_heave_file
 from ahc.runinfo import atomic_write_csv, write_run_record
 
 
@@ -40,7 +40,9 @@ HEAVE_SOURCES = ("synthetic", "file")
 
 def recorded_statistics(cfg: DictConfig) -> pd.DataFrame:
     """One row: statistics of the recorded history of the ``heave`` group."""
-    h = load_heave_csv(cfg.heave.path, float(cfg.heave.dt), cfg.heave.rate)
+    h, report = load_heave_file(cfg.heave)
+    if report.gaps:
+        print(report)
     winch = build_winch(cfg.winch)
     return pd.DataFrame([{
         "sea_state": cfg.heave.name, "source": str(cfg.heave.path),

@@ -4,6 +4,7 @@
     ahc-train agent=td3 train.total_frames=100000 seed=1
     ahc-train agent=ddpg_paper_code                  # the paper's code's tau and critic
     ahc-train resume=runs/train/<date>/checkpoints   # continue a killed run
+    ahc-train logger=tensorboard                     # or mlflow | wandb | none (default csv; docs/tracking.md)
     ahc-evaluate controller=policy controller.path=runs/train/<date>/policy
 """
 
@@ -35,6 +36,7 @@ from ahc.evaluation.traces import write_learning_curve
 from ahc.ocean.ship_motion import WinchHeaveModel
 from ahc.prediction.preview import PreviewConfig
 from ahc.runinfo import atomic_write_csv, write_run_record
+from ahc.tracking import build_logger_config, close_logger, final_scalars, log_hparams, log_scalars, run_name
 
 
 def build_agent_config(node) -> AgentConfig:
@@ -60,7 +62,9 @@ def training_pool(
 
 def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
     """Train, select and evaluate; returns {state, metrics}. choices: Hydra's group choices (noise,
-    disturbance) for the metrics table."""
+    disturbance) for the metrics table. The ``logger`` group's tracker gets the training scalars, the
+    config (logger.log_hparams) and the final metrics (logger.log_final)."""
+    tracking = build_logger_config(cfg.get("logger"))  # absent (a run saved before the group): csv
     torch.set_num_threads(int(cfg.threads))
     torch.manual_seed(int(cfg.seed))
     np.random.seed(int(cfg.seed))
@@ -94,19 +98,29 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
+        tracking=tracking, run_name=run_name(out),
     )
-    state = trainer.run(meta, progress=bool(cfg.progress))
-    write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"))
-    policy, _ = load_policy(out / "policy")
-    exo = held_out(cfg.final, "final")
-    rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
-    table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max, settle_s)
-    table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
-    choices = choices or {}
-    table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
-    table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
-    table.insert(6, "frames", state.best_frames)
-    atomic_write_csv(out / "metrics.csv", table)
+    failed = True
+    try:
+        if tracking.log_hparams:
+            log_hparams(trainer.logger, cfg)
+        state = trainer.run(meta, progress=bool(cfg.progress))
+        write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"))
+        policy, _ = load_policy(out / "policy")
+        exo = held_out(cfg.final, "final")
+        rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
+        table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max, settle_s)
+        table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
+        choices = choices or {}
+        table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
+        table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
+        table.insert(6, "frames", state.best_frames)
+        atomic_write_csv(out / "metrics.csv", table)
+        if tracking.log_final:
+            log_scalars(trainer.logger, final_scalars(table), step=state.frames)
+        failed = False
+    finally:
+        close_logger(trainer.logger, failed)
     return {"state": state, "metrics": table}
 
 

@@ -9,9 +9,11 @@ See docs/traces.md.
 
 from __future__ import annotations
 
+import math
 import re
 import uuid
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +45,72 @@ TIMELINE = "sim_time"
 TIME_KEY = "__time__"
 _SCALARS = "Scalars:scalars"
 _LABEL_PART = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.\-]*")
+
+
+@dataclass(frozen=True)
+class TraceSelection:
+    """The ``traces`` keys: which samples of the record grid go to traces.rrd.
+
+    enabled: write traces.rrd at all. rate_hz: samples kept per second (null: every record step; else
+    a rate that divides the record rate 1 / dt: every (1 / (rate_hz dt))-th sample is kept, counted from
+    t = 0, no filtering). window_s: null (the whole history) or a list of [start, end] windows [s], a
+    negative time counting back from the history's end and an end of null meaning the end, so
+    [[0, 600], [-600, null]] keeps the first and the last 600 s (their union where they overlap).
+    """
+
+    enabled: bool = True
+    rate_hz: float | None = None
+    window_s: tuple[tuple[float, float | None], ...] | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.enabled, bool):
+            raise ValueError(f"traces.enabled must be true or false, got {self.enabled!r}")
+        if self.rate_hz is not None and not (_is_number(self.rate_hz) and math.isfinite(self.rate_hz)
+                                             and self.rate_hz > 0):
+            raise ValueError(f"traces.rate_hz must be null or a finite number > 0 Hz, got {self.rate_hz!r}")
+        if self.window_s is None:
+            return
+        windows = self.window_s
+        if not (isinstance(windows, (list, tuple)) and windows):
+            raise ValueError(f"traces.window_s must be null or a non-empty list of [start, end] s, got {windows!r}")
+        for i, w in enumerate(windows):
+            if not (isinstance(w, (list, tuple)) and len(w) == 2 and _is_number(w[0]) and math.isfinite(w[0])
+                    and (w[1] is None or (_is_number(w[1]) and math.isfinite(w[1])))):
+                raise ValueError(f"traces.window_s[{i}] must be [start, end] with finite start and end [s] "
+                                 f"(end may be null: the end of the history), got {w!r}")
+        object.__setattr__(self, "window_s", tuple((float(a), None if b is None else float(b)) for a, b in windows))
+
+    def indices(self, time_s: np.ndarray) -> np.ndarray:
+        """Indices of the kept samples of ``time_s`` (k dt [s], k = 0..K-1); raises naming the key if a
+        window lies outside the history or the rate does not divide the record rate."""
+        t = _time_axis(time_s)
+        keep = np.ones(len(t), dtype=bool)
+        if self.rate_hz is not None:
+            dt = float(t[1] - t[0]) if len(t) > 1 else math.inf
+            stride = 1.0 / (self.rate_hz * dt)
+            if not (round(stride) >= 1 and abs(stride - round(stride)) <= 1e-9 * stride):
+                raise ValueError(f"traces.rate_hz = {self.rate_hz:g} Hz must divide the record rate "
+                                 f"{1 / dt:g} Hz (1 / the record step {dt:g} s)")
+            keep &= np.arange(len(t)) % round(stride) == 0
+        if self.window_s is not None:
+            end, tol = float(t[-1]), 1e-9 * max(1.0, float(t[-1]))
+            inside = np.zeros(len(t), dtype=bool)
+            for i, (a, b) in enumerate(self.window_s):
+                lo = a + end if a < 0 else a
+                hi = end if b is None else (b + end if b < 0 else b)
+                if not (-tol <= lo < hi <= end + tol):
+                    raise ValueError(f"traces.window_s[{i}] = [{a:g}, {b}] is [{lo:g}, {hi:g}] s, which must lie "
+                                     f"within the history [0, {end:g}] s with start < end")
+                inside |= (t >= lo - tol) & (t <= hi + tol)
+            keep &= inside
+        index = np.flatnonzero(keep)
+        if index.size == 0:
+            raise ValueError(f"traces: no sample kept with rate_hz={self.rate_hz} and window_s={self.window_s}")
+        return index
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def write_traces(

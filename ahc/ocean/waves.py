@@ -9,13 +9,66 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import torch
 
 from ahc.ocean.spectra import SeaState
 from ahc.ocean.synthesis import sum_of_cosines
+
+
+@dataclass(frozen=True)
+class WavesConfig:
+    """The ``waves`` group: records of ``duration`` s sampled every ``dt`` s, synthesised from components
+    on the grid d_omega = 2 pi / ``repeat_period`` s (null: the duration), ``n_components`` of them (null:
+    repeat_period / dt + 1), those outside [``omega_min``, ``omega_max``] rad/s dropped, ``jitter``: eq. 4's
+    frequency jitter."""
+
+    duration: float = 10000.0
+    dt: float = 0.1
+    repeat_period: float | None = None
+    n_components: int | None = None
+    omega_min: float = 0.0
+    omega_max: float = math.inf
+    jitter: bool = True
+
+    def __post_init__(self) -> None:
+        for key in ("duration", "dt"):
+            _require_positive(getattr(self, key), f"waves.{key}", "a finite number > 0 s")
+        if self.dt > self.duration:
+            raise ValueError(f"waves.dt ({self.dt} s) must not exceed waves.duration ({self.duration} s)")
+        if self.repeat_period is not None:
+            _require_positive(self.repeat_period, "waves.repeat_period", "null or a finite number > 0 s")
+        period_key = "waves.duration" if self.repeat_period is None else "waves.repeat_period"
+        steps = (self.repeat_period or self.duration) / self.dt
+        if abs(steps - round(steps)) > 1e-6 * steps:
+            raise ValueError(f"{period_key} ({self.repeat_period or self.duration} s, the repeat period) must be "
+                             f"a whole number of waves.dt = {self.dt} s")
+        n = self.n_components
+        if n is not None and not (isinstance(n, int) and not isinstance(n, bool) and n >= 1):
+            raise ValueError(f"waves.n_components must be null or an integer >= 1, got {n!r}")
+        lo, hi = self.omega_min, self.omega_max
+        if not (_is_number(lo) and _is_number(hi) and math.isfinite(lo) and 0 <= lo < hi):
+            raise ValueError(
+                f"waves.omega_min and waves.omega_max [rad/s] must satisfy 0 <= omega_min < omega_max "
+                f"(omega_min finite, omega_max may be .inf), got {lo!r}, {hi!r}"
+            )
+        if not isinstance(self.jitter, bool):
+            raise ValueError(f"waves.jitter must be true or false, got {self.jitter!r}")
+
+    def synthesis(self) -> dict:
+        """The keys that shape the components (`WinchHeaveModel`'s), without duration and dt."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("duration", "dt")}
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)
+
+
+def _require_positive(v, key: str, allowed: str) -> None:
+    if not (_is_number(v) and math.isfinite(v) and v > 0):
+        raise ValueError(f"{key} must be {allowed}, got {v!r}")
 
 
 @dataclass(frozen=True)

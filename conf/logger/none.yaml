@@ -1,0 +1,2 @@
+# No experiment tracker (ahc-evaluate's default).
+kind: none
