@@ -1,8 +1,6 @@
 """ahc-evaluate end to end: outputs (metrics.csv, psd.csv, traces.rrd, run record), cases, refusals."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -10,13 +8,14 @@ import pytest
 
 from ahc.evaluation.traces import read_traces
 
+from conftest import run_app
+
 ARGS = ["waves.duration=400", "threads=1"]
 
 
 def _run(tmp_path, *overrides, name="run"):
     out = tmp_path / name
-    cmd = [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={out}", *ARGS, *overrides]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300), out
+    return run_app("evaluate", f"hydra.run.dir={out}", *ARGS, *overrides), out
 
 
 def test_evaluate_writes_metrics_psd_traces_and_run_record(tmp_path):
@@ -106,6 +105,7 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("seeds=[]", "seeds must be a non-empty list"),
         ("settle_s=-1", "settle_s must be a finite number >= 0 s, got -1"),
         ("waves.dt=0", "waves.dt must be a finite number > 0 s, got 0"),
+        ("logger.kind=neptune", "logger.kind must be one of ['csv', 'tensorboard', 'mlflow', 'wandb', 'none']"),
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope",

@@ -2,8 +2,6 @@
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -13,6 +11,8 @@ from hydra import compose, initialize_config_module
 from ahc.config import build, build_heave_model, build_sea_states, to_dict
 from ahc.evaluation.harness import synthetic_heave
 from ahc.prediction import ARConfig, ARPredictor, prediction_error
+
+from conftest import run_app
 
 DT = 0.1
 SMALL = ARConfig(order=16, fit_window=100.0, refit_every=10.0)  # first fit at index 16 + 10 + 300 - 2
@@ -124,8 +124,7 @@ ARGS = ["waves.duration=1200", "predictor.fit_window=300", "threads=1"]
 
 def _run(tmp_path, *overrides, name="run"):
     out = tmp_path / name
-    cmd = [sys.executable, "-m", "ahc.apps.predict", f"hydra.run.dir={out}", *ARGS, *overrides]
-    return subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=300), out
+    return run_app("predict", f"hydra.run.dir={out}", *ARGS, *overrides), out
 
 
 def test_predict_app_writes_the_error_table_and_run_record(tmp_path):

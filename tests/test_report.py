@@ -1,31 +1,27 @@
 """ahc-report: a sweep of two evaluation runs gathered into one table, Table 3 beside the paper's, figures."""
 
-import subprocess
-import sys
-
 import pandas as pd
 import pytest
 
+from ahc.apps import report as report_app
 from ahc.reporting.tables import PAPER_TABLE3
+
+from conftest import run_app
 
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
     root = tmp_path_factory.mktemp("sweep")
     for i, controller in enumerate(("pd", "feedforward")):
-        proc = subprocess.run(
-            [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={root / str(i)}", f"controller={controller}",
-             "sea_state=moderate", "waves.duration=200", "seeds=[0,1]", "threads=1"],
-            capture_output=True, text=True, timeout=300,
-        )
+        proc = run_app("evaluate", f"hydra.run.dir={root / str(i)}", f"controller={controller}",
+                       "sea_state=moderate", "waves.duration=200", "seeds=[0,1]", "threads=1")
         assert proc.returncode == 0, proc.stderr
     return root
 
 
-def test_report_gathers_the_runs_and_compares_with_table_3(sweep):
-    proc = subprocess.run([sys.executable, "-m", "ahc.apps.report", str(sweep)], capture_output=True, text=True,
-                          timeout=300)
-    assert proc.returncode == 0, proc.stderr
+def test_report_gathers_the_runs_and_compares_with_table_3(sweep, capsys):
+    report_app.main([str(sweep)])
+    assert f"report: {sweep / 'report' / 'report.md'}" in capsys.readouterr().out
     out = sweep / "report"
     results = pd.read_csv(out / "results.csv", dtype={"run": str})
     assert len(results) == 4 and set(results["run"]) == {"0", "1"} and set(results["source"]) == {"evaluation"}
@@ -47,6 +43,7 @@ def test_report_gathers_the_runs_and_compares_with_table_3(sweep):
         assert (out / "figures" / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_report_of_an_empty_directory_says_so(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "ahc.apps.report", str(tmp_path)], capture_output=True, text=True)
-    assert proc.returncode == 2 and "no metrics.csv under" in proc.stderr
+def test_report_of_an_empty_directory_says_so(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        report_app.main([str(tmp_path)])
+    assert exit_.value.code == 2 and "no metrics.csv under" in capsys.readouterr().err

@@ -2,20 +2,19 @@
 
 import json
 import math
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
 from omegaconf import OmegaConf
+
+from conftest import run_app
 
 ARGS = ["waves.duration=500", "threads=1"]
 
 
 def _run(tmp_path, *overrides, name="run"):
     out = tmp_path / name
-    cmd = [sys.executable, "-m", "ahc.apps.simulate", f"hydra.run.dir={out}", *ARGS, *overrides]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300), out
+    return run_app("simulate", f"hydra.run.dir={out}", *ARGS, *overrides), out
 
 
 def test_simulate_writes_stats_config_and_versions(tmp_path):

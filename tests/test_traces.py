@@ -11,6 +11,8 @@ import torch
 from ahc.evaluation import traces as tr
 from ahc.evaluation.traces import SIGNALS, read_traces, write_traces
 
+from conftest import run_app
+
 T = np.cumsum(np.full(51, 0.1))  # 0.1 .. 5.1 s; float sums like 0.7999999999999999 s
 
 
@@ -209,15 +211,11 @@ def test_overlapping_windows_keep_their_union_once():
 
 def test_a_windowed_evaluation_writes_only_the_window(tmp_path):
     """ahc-evaluate's traces.rrd holds the asked window at the asked rate; metrics are unaffected."""
-    import subprocess
-    import sys
-
-    common = ["sea_state=moderate", "waves.duration=200", "oracle.enabled=false"]
+    common = ["sea_state=moderate", "waves.duration=200", "oracle.enabled=false", "threads=1"]
     runs = {}
     for name, extra in {"full": [], "window": ["traces.window_s=[[10,20],[-5,null]]", "traces.rate_hz=2"]}.items():
         out = tmp_path / name
-        proc = subprocess.run([sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={out}", *common, *extra],
-                              capture_output=True, text=True, timeout=300)
+        proc = run_app("evaluate", f"hydra.run.dir={out}", *common, *extra)
         assert proc.returncode == 0, proc.stderr[-2000:]
         runs[name] = (read_traces(out / "traces.rrd")["moderate/seed_0"], (out / "metrics.csv").read_text())
     (full, metrics_full), (window, metrics_window) = runs["full"], runs["window"]

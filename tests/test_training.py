@@ -16,6 +16,8 @@ from tensordict import TensorDict
 from ahc.agents import AgentConfig, DeterministicPolicy, load_policy, make_agent
 from ahc.agents.export import export_policy
 
+from conftest import run_app
+
 TINY = [
     "train.total_frames=1600", "train.envs=2", "train.frames_per_batch=200", "train.init_random_frames=200",
     "train.eval_every=800", "train.checkpoint_every=400", "validation.duration=60", "final.duration=100",
@@ -24,10 +26,12 @@ TINY = [
 
 
 def _train(out, *overrides, wait=True):
-    cmd = [sys.executable, "-m", "ahc.apps.train", f"hydra.run.dir={out}", *TINY, *overrides]
+    """ahc-train in this process (wait) or, to be killed, in a child process (wait=False)."""
+    argv = [f"hydra.run.dir={out}", *TINY, *overrides]
     if not wait:
-        return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        return subprocess.Popen([sys.executable, "-m", "ahc.apps.train", *argv], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+    return run_app("train", *argv)
 
 
 @pytest.mark.parametrize("agent", ["ddpg", "td3", "sac"])
@@ -58,11 +62,8 @@ def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
     assert meta["onnx"]["n_obs"] == 4 and meta["frames"] == validation.loc[
         validation["sea_state"] == "moderate"].sort_values("compensation_pct").iloc[-1]["frames"]
     # the evaluation app runs the exported policy and reproduces the training app's final numbers
-    ev = subprocess.run(
-        [sys.executable, "-m", "ahc.apps.evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
-         f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1"],
-        capture_output=True, text=True, timeout=300,
-    )
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+                 f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1")
     assert ev.returncode == 0, ev.stderr
     evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
     np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)

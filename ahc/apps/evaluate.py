@@ -35,6 +35,7 @@ from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
 from ahc.ocean.recorded import load_heave_file
 from ahc.runinfo import atomic_write_csv, completed_run, write_run_record
+from ahc.tracking import build_logger_config, log_once, require, table_scalars
 
 HEAVE_SOURCES = ("synthetic", "file")
 
@@ -124,7 +125,8 @@ def main(cfg: DictConfig) -> None:
     if cfg.skip_existing and completed_run(out, cfg, "metrics.csv"):
         print(f"skipped: {out / 'metrics.csv'} exists from the same config")
         return
-    traces = build_traces(cfg.traces)
+    traces, tracking = build_traces(cfg.traces), build_logger_config(cfg.get("logger"), default="none")
+    require(tracking.kind)  # a missing tracker package is named before the evaluation, not after it
     write_run_record(out, cfg, build_seeds(cfg.seeds, "seeds")[0])
     result = evaluate(cfg, dict(hc.runtime.choices))
     # Traces and PSDs first, metrics.csv last: a run with metrics.csv is complete.
@@ -133,9 +135,7 @@ def main(cfg: DictConfig) -> None:
     atomic_write_csv(out / "psd.csv", result["psd"])
     atomic_write_csv(out / "metrics.csv", result["metrics"])
     # logger=mlflow | tensorboard | ...: one scalar per (sea_state, seed, metric), docs/tracking.md
-    from ahc.tracking import log_once, table_scalars
-
-    log_once(cfg.get("logger"), out, table_scalars(result["metrics"]), "ahc-evaluate", hparams=cfg)
+    log_once(tracking, out, table_scalars(result["metrics"]), "ahc-evaluate", hparams=cfg)
     columns = ["sea_state", "seed", "controller", "scenario", "compensation_pct", "compensated_rms_m",
                "u_saturated_pct", "swash_saturated_pct"]
     columns += [c for c in ("tracking_rms_m", "snr_db", "oracle_pct", "fraction_of_oracle") if c in result["metrics"]]
