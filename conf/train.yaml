@@ -1,6 +1,6 @@
 # ahc-train: train an agent on one sea state (train.sea_state, the paper: moderate), select the policy
 # on held-out histories of every sea state, evaluate it on fresh ones. Outputs in the run directory:
-# learning_curve.csv, validation.csv, metrics.csv (final evaluation), policy/ (policy.pt2 + policy.json),
+# learning_curve.csv, validation.csv, metrics.csv (final evaluation), policy/ (policy.pt2, policy.onnx, policy.json),
 # checkpoints/, logs/ (CSVLogger scalars; logger=tensorboard | mlflow | wandb | none: docs/tracking.md),
 # learning_curve.rrd.
 defaults:
