@@ -6,8 +6,7 @@ import dataclasses
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
-from omegaconf import DictConfig, OmegaConf
-
+from ahc.config_keys import refuse_unknown, to_dict
 from ahc.controllers import CONTROLLERS, LinearLaw
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
 from ahc.envs.heave_env import EnvConfig
@@ -24,20 +23,6 @@ from ahc.signals import BandLimitedSignal, FlatSpectrum, OffsetProfile
 from ahc.winch import WinchParams
 
 T = TypeVar("T")
-
-
-def to_dict(node: Any) -> dict:
-    """A plain, resolved dict from a DictConfig or mapping."""
-    if isinstance(node, DictConfig):
-        return OmegaConf.to_container(node, resolve=True)
-    return dict(node)
-
-
-def refuse_unknown(values: Mapping, allowed, key: str) -> None:
-    """Raise naming ``key``'s unknown keys and the allowed ones."""
-    unknown = sorted(set(values) - set(allowed))
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in '{key}'; allowed: {list(allowed)}")
 
 
 def build(cls: type[T], node: Any, key: str) -> T:

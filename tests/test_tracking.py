@@ -1,24 +1,22 @@
 """Experiment tracking (ahc.tracking, the ``logger`` group): TensorBoard and MLflow from ahc-train,
 MLflow from ahc-evaluate, TensorBoard from ahc-report, wandb offline (when installed), and refusals.
 
-The apps run in this process (their Hydra ``main`` with sys.argv set), with tiny budgets and, for
+The apps run in this process (`conftest.run_app`), with tiny budgets and, for
 ahc-train, without the policy's ONNX export (tested in test_training.py; it takes most of a tiny run)."""
-
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 from hydra import compose, initialize_config_module
 
-from ahc.apps import evaluate as evaluate_app
 from ahc.apps import report as report_app
 from ahc.agents import export
-from ahc.apps import train as train_app
 from ahc.tracking import (
     LOGGER_KINDS, LoggerConfig, build_logger_config, close_logger, logger_preset, make_logger, table_scalars,
 )
 from ahc.tracking import loggers as tracking_loggers
+
+from conftest import run_app
 
 #: 400 frames (2 batches of 2 envs x 100 steps, 20 updates each), 4 episodes, one validation at 400.
 TINY = [
@@ -33,11 +31,15 @@ mlflow_quiet = pytest.mark.filterwarnings("ignore:.*[Ff]ile.*store", "ignore::Fu
                                           "ignore::DeprecationWarning")
 
 
-def _app(main, monkeypatch, out, *overrides):
-    """Run a Hydra app's main in this process into the run directory ``out``."""
-    monkeypatch.setattr(sys, "argv", ["ahc", f"hydra.run.dir={out}", *overrides])
+def _app(app, monkeypatch, out, *overrides):
+    """ahc-<app> in this process (`conftest.run_app`) into the run directory ``out``, without the ONNX export."""
     monkeypatch.setattr(export, "_to_onnx", lambda program: (b"", {}), raising=False)
-    main()
+    return run_app(app, f"hydra.run.dir={out}", *overrides)
+
+
+def _ok(app, monkeypatch, out, *overrides):
+    proc = _app(app, monkeypatch, out, *overrides)
+    assert proc.returncode == 0, proc.stderr[-3000:]
 
 
 def _scalars(folder) -> dict[str, list[tuple[int, float]]]:
@@ -52,7 +54,7 @@ def _scalars(folder) -> dict[str, list[tuple[int, float]]]:
 def test_train_writes_tensorboard_events_with_the_scalars_hparams_and_final_metrics(tmp_path, monkeypatch):
     pytest.importorskip("tensorboard")
     out = tmp_path / "run"
-    _app(train_app.main, monkeypatch, out, "logger=tensorboard", *TINY)
+    _ok("train", monkeypatch, out, "logger=tensorboard", *TINY)
     scalars = _scalars(out / "tb")
     assert {"loss_actor", "loss_value", "episode_reward", "episode_compensation_pct", "validation_moderate_pct",
             "final/moderate/compensation_pct", "final/moderate/oracle_pct",
@@ -85,7 +87,7 @@ def _mlflow_run(uri, experiment):
 def test_train_logs_to_an_mlflow_file_store_in_the_run(tmp_path, monkeypatch):
     pytest.importorskip("mlflow")
     out = tmp_path / "run"
-    _app(train_app.main, monkeypatch, out, "logger=mlflow", "oracle.enabled=false", *TINY)
+    _ok("train", monkeypatch, out, "logger=mlflow", "oracle.enabled=false", *TINY)
     client, run = _mlflow_run((out / "mlruns").as_uri(), "ahc-train")
     assert (run.info.run_name, run.info.status, run.data.tags["ahc.app"]) == ("run", "FINISHED", "ahc-train")
     assert run.data.params["train.total_frames"] == "400" and run.data.params["agent.kind"] == "ddpg"
@@ -103,8 +105,8 @@ def test_train_logs_to_an_mlflow_file_store_in_the_run(tmp_path, monkeypatch):
 def test_evaluate_logs_metrics_csv_to_mlflow(tmp_path, monkeypatch):
     pytest.importorskip("mlflow")
     out, store = tmp_path / "eval", tmp_path / "shared" / "mlruns"
-    _app(evaluate_app.main, monkeypatch, out, "logger=mlflow", f"logger.tracking_uri={store.as_uri()}",
-         "logger.exp_name=pd-moderate", *EVALUATE)
+    _ok("evaluate", monkeypatch, out, "logger=mlflow", f"logger.tracking_uri={store.as_uri()}",
+        "logger.exp_name=pd-moderate", *EVALUATE)
     _, run = _mlflow_run(store.as_uri(), "pd-moderate")
     table = pd.read_csv(out / "metrics.csv")
     skip = {"seed", "control_dt_s", "duration_s", "settle_s"}
@@ -119,7 +121,7 @@ def test_evaluate_logs_metrics_csv_to_mlflow(tmp_path, monkeypatch):
 
 def test_evaluate_logs_nothing_by_default(tmp_path, monkeypatch):
     out = tmp_path / "eval"
-    _app(evaluate_app.main, monkeypatch, out, *EVALUATE, "oracle.enabled=false")
+    _ok("evaluate", monkeypatch, out, *EVALUATE, "oracle.enabled=false")
     assert (out / "metrics.csv").is_file()
     assert not {"logs", "tb", "mlruns", "wandb"} & {p.name for p in out.iterdir()}
 
@@ -194,11 +196,10 @@ def test_bad_logger_configs_are_refused_by_key(node, message):
         build_logger_config(node)
 
 
-def test_train_refuses_a_bad_logger_kind_before_training(tmp_path, monkeypatch, capsys):
-    with pytest.raises(SystemExit):
-        _app(train_app.main, monkeypatch, tmp_path / "run", "logger.kind=neptune", *TINY)
-    assert "logger.kind must be one of ['csv', 'tensorboard', 'mlflow', 'wandb', 'none'], got 'neptune'" in (
-        capsys.readouterr().err)
+def test_train_refuses_a_bad_logger_kind_before_training(tmp_path, monkeypatch):
+    proc = _app("train", monkeypatch, tmp_path / "run", "logger.kind=neptune", *TINY)
+    assert proc.returncode != 0
+    assert "logger.kind must be one of ['csv', 'tensorboard', 'mlflow', 'wandb', 'none'], got 'neptune'" in proc.stderr
     assert not (tmp_path / "run" / "checkpoints").exists()
 
 

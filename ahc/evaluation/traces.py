@@ -22,6 +22,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 import torch
 
+from ahc.config_keys import is_number
 from ahc.runinfo import atomic_path
 
 SIGNALS = (
@@ -65,7 +66,7 @@ class TraceSelection:
     def __post_init__(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ValueError(f"traces.enabled must be true or false, got {self.enabled!r}")
-        if self.rate_hz is not None and not (_is_number(self.rate_hz) and math.isfinite(self.rate_hz)
+        if self.rate_hz is not None and not (is_number(self.rate_hz) and math.isfinite(self.rate_hz)
                                              and self.rate_hz > 0):
             raise ValueError(f"traces.rate_hz must be null or a finite number > 0 Hz, got {self.rate_hz!r}")
         if self.window_s is None:
@@ -74,8 +75,8 @@ class TraceSelection:
         if not (isinstance(windows, (list, tuple)) and windows):
             raise ValueError(f"traces.window_s must be null or a non-empty list of [start, end] s, got {windows!r}")
         for i, w in enumerate(windows):
-            if not (isinstance(w, (list, tuple)) and len(w) == 2 and _is_number(w[0]) and math.isfinite(w[0])
-                    and (w[1] is None or (_is_number(w[1]) and math.isfinite(w[1])))):
+            if not (isinstance(w, (list, tuple)) and len(w) == 2 and is_number(w[0]) and math.isfinite(w[0])
+                    and (w[1] is None or (is_number(w[1]) and math.isfinite(w[1])))):
                 raise ValueError(f"traces.window_s[{i}] must be [start, end] with finite start and end [s] "
                                  f"(end may be null: the end of the history), got {w!r}")
         object.__setattr__(self, "window_s", tuple((float(a), None if b is None else float(b)) for a, b in windows))
@@ -107,10 +108,6 @@ class TraceSelection:
         if index.size == 0:
             raise ValueError(f"traces: no sample kept with rate_hz={self.rate_hz} and window_s={self.window_s}")
         return index
-
-
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def write_traces(

@@ -15,8 +15,7 @@ from typing import Any
 
 import numpy as np
 import torch
-from omegaconf import DictConfig, OmegaConf
-
+from ahc.config_keys import is_number, refuse_unknown, to_dict
 from ahc.ocean.heave_grid import GAP_MODES, heave_on_grid
 from ahc.ocean.heave_table import read_heave_columns
 from ahc.ocean.ship_motion import HeaveHistory
@@ -51,7 +50,7 @@ class HeaveFileConfig:
                              f"got {self.path!r}")
         for key in ("dt", "scale", "max_gap_s"):
             value = getattr(self, key)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            if not (is_number(value) and math.isfinite(value)):
                 raise ValueError(f"heave.{key} must be a finite number, got {value!r}")
             object.__setattr__(self, key, float(value))
         if self.dt <= 0:
@@ -76,12 +75,8 @@ class HeaveFileConfig:
     def from_node(cls, node: Any) -> HeaveFileConfig:
         """From the ``heave`` group (a DictConfig or mapping): its ``source``, if given, must be 'file';
         unknown keys are refused with the allowed ones named."""
-        # as ahc.config.build, which imports the whole simulator (and so this module)
-        values = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else dict(node)
-        allowed = ["source", *(f.name for f in fields(cls))]
-        unknown = sorted(set(values) - set(allowed))
-        if unknown:
-            raise ValueError(f"unknown key(s) {unknown} in 'heave'; allowed: {allowed}")
+        values = to_dict(node)
+        refuse_unknown(values, ["source", *(f.name for f in fields(cls))], "heave")
         source = values.pop("source", "file")
         if source != "file":
             raise ValueError(f"heave.source must be 'file' to read a recorded history, got {source!r}")

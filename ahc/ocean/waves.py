@@ -14,6 +14,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 import torch
 
+from ahc.config_keys import is_number
 from ahc.ocean.spectra import SeaState
 from ahc.ocean.synthesis import sum_of_cosines
 
@@ -49,7 +50,7 @@ class WavesConfig:
         if n is not None and not (isinstance(n, int) and not isinstance(n, bool) and n >= 1):
             raise ValueError(f"waves.n_components must be null or an integer >= 1, got {n!r}")
         lo, hi = self.omega_min, self.omega_max
-        if not (_is_number(lo) and _is_number(hi) and math.isfinite(lo) and 0 <= lo < hi):
+        if not (is_number(lo) and is_number(hi) and math.isfinite(lo) and 0 <= lo < hi):
             raise ValueError(
                 f"waves.omega_min and waves.omega_max [rad/s] must satisfy 0 <= omega_min < omega_max "
                 f"(omega_min finite, omega_max may be .inf), got {lo!r}, {hi!r}"
@@ -62,12 +63,8 @@ class WavesConfig:
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("duration", "dt")}
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)
-
-
 def _require_positive(v, key: str, allowed: str) -> None:
-    if not (_is_number(v) and math.isfinite(v) and v > 0):
+    if not (is_number(v) and math.isfinite(v) and v > 0):
         raise ValueError(f"{key} must be {allowed}, got {v!r}")
 
 

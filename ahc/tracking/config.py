@@ -6,7 +6,9 @@ from dataclasses import dataclass
 from importlib.resources import files
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
+
+from ahc.config_keys import refuse_unknown, to_dict
 
 LOGGER_KINDS = ("csv", "tensorboard", "mlflow", "wandb", "none")
 _COMMON = ("kind", "exp_name", "dir", "log_hparams", "log_final")
@@ -55,9 +57,7 @@ class LoggerConfig:
 def build_logger_config(node: Any, default: str = "csv") -> LoggerConfig:
     """The `LoggerConfig` of a ``logger`` mapping, refusing an unknown kind and keys the kind does not
     take; None (a config saved before the group): the preset of ``default``."""
-    from ahc.config import refuse_unknown  # here: ahc.config imports every model (ahc-report starts faster)
-
-    values = plain_dict(node) if node is not None else logger_preset(default)
+    values = to_dict(node) if node is not None else logger_preset(default)
     kind = values.get("kind")
     if kind not in LOGGER_KINDS:
         raise ValueError(f"logger.kind must be one of {list(LOGGER_KINDS)}, got {kind!r}")
@@ -73,9 +73,4 @@ def logger_preset(kind: str, overrides: list[str] = ()) -> dict:
     bad = [o for o in overrides if "=" not in o]
     if bad:
         raise ValueError(f"logger options must be KEY=VALUE, got {bad}")
-    return plain_dict(OmegaConf.merge(preset, OmegaConf.from_dotlist(list(overrides))))
-
-
-def plain_dict(node: Any) -> dict:
-    """A resolved dict of a DictConfig or mapping (`ahc.config.to_dict`)."""
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else dict(node)
+    return to_dict(OmegaConf.merge(preset, OmegaConf.from_dotlist(list(overrides))))

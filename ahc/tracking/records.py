@@ -10,7 +10,8 @@ from typing import Any
 
 import pandas as pd
 
-from ahc.tracking.config import LoggerConfig, plain_dict, build_logger_config
+from ahc.config_keys import to_dict
+from ahc.tracking.config import LoggerConfig, build_logger_config
 from ahc.tracking.loggers import close_logger, make_logger, run_name
 
 #: Numeric columns of metrics.csv that describe the run rather than measure it (not logged).
@@ -23,7 +24,7 @@ def flat_params(cfg: Any, prefix: str = "") -> dict[str, Any]:
     """A resolved config as {"a.b.c": scalar}: numbers, bools and strings as they are, lists as JSON,
     null as "null" (what TensorBoard's hparams and MLflow's params take)."""
     out = {}
-    for key, value in plain_dict(cfg).items():
+    for key, value in to_dict(cfg).items():
         name = f"{prefix}{key}"
         if isinstance(value, Mapping):
             out.update(flat_params(value, f"{name}."))

@@ -1,0 +1,28 @@
+"""Config mappings as plain dicts, their keys and numbers checked: the part of `ahc.config` that imports
+no simulator, so light modules (recorded heave, trackers, config dataclasses) can use it."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+
+def to_dict(node: Any) -> dict:
+    """A plain, resolved dict from a DictConfig or mapping."""
+    if isinstance(node, DictConfig):
+        return OmegaConf.to_container(node, resolve=True)
+    return dict(node)
+
+
+def refuse_unknown(values: Mapping, allowed, key: str) -> None:
+    """Raise naming ``key``'s unknown keys and the allowed ones."""
+    unknown = sorted(set(values) - set(allowed))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in '{key}'; allowed: {list(allowed)}")
+
+
+def is_number(v: Any) -> bool:
+    """An int or float config value (a bool, which YAML's true would give, is not one)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
