@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
-from ahc.config_keys import refuse_unknown, to_dict
+from omegaconf import ListConfig
+
+from ahc.config_keys import is_number, refuse_unknown, to_dict
 from ahc.controllers import CONTROLLERS, LinearLaw
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
 from ahc.envs.heave_env import EnvConfig
@@ -38,6 +41,16 @@ def build_seeds(node: Any, key: str) -> list[int]:
     if not seeds or not all(isinstance(s, int) and s >= 0 for s in seeds):
         raise ValueError(f"{key} must be a non-empty list of integers >= 0, got {seeds!r}")
     return seeds
+
+
+def build_headings(node: Any, key: str, default: float) -> list[float]:
+    """Wave headings [deg] from a list (or one number) at config ``key``; null: [default]."""
+    if node is None:
+        return [float(default)]
+    values = [node] if is_number(node) else list(node) if isinstance(node, (list, tuple, ListConfig)) else None
+    if not values or not all(is_number(v) and math.isfinite(v) for v in values):
+        raise ValueError(f"{key} must be null or a non-empty list of finite headings [deg], got {node!r}")
+    return [float(v) for v in values]
 
 
 def build_sea_states(node: Mapping) -> dict[str, SeaState]:

@@ -1,5 +1,6 @@
-# ahc-train: train an agent on one sea state (train.sea_state, the paper: moderate), select the policy
-# on held-out histories of every sea state, evaluate it on fresh ones. Outputs in the run directory:
+# ahc-train: train an agent on one sea state (train.sea_state, the paper: moderate; or on the train_seas
+# distribution), select the policy on held-out histories of every sea state (and validation.headings),
+# evaluate it on fresh ones. Outputs in the run directory: pool.csv (the training histories' draws),
 # learning_curve.csv, validation.csv, metrics.csv (final evaluation), policy/ (policy.pt2, policy.onnx, policy.json),
 # checkpoints/, logs/ (CSVLogger scalars; logger=tensorboard | mlflow | wandb | none: docs/tracking.md),
 # learning_curve.rrd.
@@ -13,6 +14,7 @@ defaults:
   - noise: none
   - disturbance: none
   - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
+  - train_seas: fixed   # all_seas: each training history draws its sea and heading (docs/training.md)
   - logger: csv         # the scalars' tracker: csv (<run>/logs) | tensorboard | mlflow | wandb | none
   - _self_
 
@@ -34,14 +36,16 @@ train:
   pool_scale: [1.0, 1.0] # each history's amplitude times a log-uniform gain in [lo, hi] (domain randomisation)
   eval_every: 20000
   checkpoint_every: 20000
-  select_on: moderate
+  select_on: moderate   # a sea state (its held-out compensation, mean over the headings) or all (every run)
 
 validation:             # held-out histories for policy selection (every train.eval_every frames)
   duration: 1000.0
   seeds: [1000]
+  headings: null        # wave headings [deg] of the held-out histories (null: ship.heading_deg)
 final:                  # fresh histories for the selected policy's report (metrics.csv)
   duration: 10000.0
   seeds: [2000]
+  headings: null
 oracle:                 # the optimal bound on the final histories (oracle_pct in metrics.csv; docs/optimal.md)
   enabled: true
   window: 1000.0

@@ -37,6 +37,7 @@ from ahc.config import (
     to_dict,
 )
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
+from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Scenario, exogenous, metrics_table, run_actor, run_mpc, signals, synthetic_heave, with_oracle,
 )
@@ -89,10 +90,11 @@ def main() -> None:
     print(f"MPC on {args.records} x {args.duration:g} s: {time.perf_counter() - start:.0f} s; swash at its "
           f"limit {100 * np.mean(np.abs(expert.states[..., 0]) > 0.999):.2f} % of the steps", flush=True)
 
-    n_obs = 4 + preview.steps
+    layout = ObservationLayout(preview=preview.steps)
+    n_obs = layout.width
     x = torch.as_tensor(observations(exo, expert.states, preview).reshape(-1, n_obs), dtype=torch.float32)
     y = torch.as_tensor(expert.actions.reshape(-1, 1), dtype=torch.float32)
-    actor = make_actor(u_max, args.obs_scale, n_obs=n_obs, features="error", bias=True, out_init=3e-3)
+    actor = make_actor(u_max, args.obs_scale, layout=layout, features="error", bias=True, out_init=3e-3)
     net = actor[0].module
     opt = torch.optim.Adam(net.parameters(), 1e-3)
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(opt, args.epochs)

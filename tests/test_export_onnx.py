@@ -15,6 +15,7 @@ from tensordict import TensorDict
 from ahc.agents import AgentConfig, make_agent
 from ahc.agents.export import META, ONNX, ONNX_OPSET, PROGRAM, builtin_policies, export_onnx, export_policy
 from ahc.agents.export import resolve_policy_path
+from ahc.envs.observation import ObservationLayout
 from ahc.prediction.preview import PreviewConfig
 
 REPO = Path(__file__).resolve().parents[1]
@@ -31,7 +32,7 @@ def _session(path: Path) -> ort.InferenceSession:
 def _check_against_program(folder: Path) -> float:
     """Largest |onnx - pt2| over random observations at each batch size; checks policy.json's onnx entry."""
     meta = json.loads((folder / META).read_text())
-    n_obs = 4 + int(meta.get("preview", {}).get("steps", 0))
+    n_obs = ObservationLayout.from_meta(meta).width
     assert meta["onnx"] == {"file": ONNX, "opset": ONNX_OPSET, "input": "observation", "output": "action",
                             "n_obs": n_obs, "dtype": "float32", "batch": "dynamic"}
     session = _session(folder / ONNX)
@@ -55,7 +56,7 @@ def test_every_shipped_policy_has_an_onnx_file_that_gives_its_actions(name):
 
 
 def test_export_policy_writes_an_onnx_file_with_the_actors_actions(tmp_path):
-    agent = make_agent(AgentConfig(), 10.0, 2, n_obs=9)
+    agent = make_agent(AgentConfig(), 10.0, 2, layout=ObservationLayout(preview=5))
     preview = PreviewConfig(steps=5, stride=3).to_dict()
     export_policy(agent.policy(), tmp_path / "policy", {"dt": 0.1, "n_substeps": 10, "u_max": 10.0,
                                                         "preview": preview})

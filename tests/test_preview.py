@@ -11,6 +11,7 @@ from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import export_policy
 from ahc.config import build_heave_model, build_preview
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import exogenous, run_actor, run_policy, synthetic_heave
 from ahc.ocean.spectra import PAPER_SEA_STATES
 from ahc.prediction import ARConfig, ARPredictor
@@ -46,8 +47,8 @@ def test_the_actor_loop_equals_the_env_with_noise_disturbance_reference_and_prev
                     OffsetProfile(start=10.0, ramp=5.0, hold=20.0))
     for preview in (None, PREVIEW, PreviewConfig(steps=4, stride=2, kind="predicted",
                                                  predictor=ARConfig(order=8, fit_window=60.0, refit_every=10.0))):
-        n_obs = 4 + (preview.steps if preview else 0)
-        policy = make_agent(AgentConfig(obs_scale=(0.1, 0.1, 0.5, 0.5)), 10.0, 2, n_obs=n_obs).policy().double()
+        layout = ObservationLayout(preview=preview.steps if preview else 0)
+        policy = make_agent(AgentConfig(obs_scale=(0.1, 0.1, 0.5, 0.5)), 10.0, 2, layout=layout).policy().double()
         fast = run_actor(policy, exo, WinchParams(), 10, 10.0, dtype=torch.float64, preview=preview)
         module = TensorDictModule(policy, in_keys=["observation"], out_keys=["action"])
         slow = run_policy(module, exo, WinchParams(), 10, 10.0, preview=preview)
@@ -63,7 +64,8 @@ def test_the_predicted_preview_is_the_predictor_sampled_every_stride():
 
 
 def test_error_features_are_the_compensated_motion_and_fold_into_the_snapshot():
-    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.02, 0.5, 0.4)), 10.0, 2, n_obs=6)
+    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.02, 0.5, 0.4)), 10.0, 2,
+                       layout=ObservationLayout(preview=2))
     obs = torch.randn(8, 6)
     features = agent.actor[0].module[0](obs)
     expected = torch.stack([(obs[:, 0] + obs[:, 2]) / 0.01, (obs[:, 1] + obs[:, 3]) / 0.02, obs[:, 2] / 0.5,
@@ -74,7 +76,7 @@ def test_error_features_are_the_compensated_motion_and_fold_into_the_snapshot():
 
 
 def test_a_preview_policy_exports_and_loads_with_its_observation_size(tmp_path):
-    agent = make_agent(AgentConfig(), 10.0, 2, n_obs=9)
+    agent = make_agent(AgentConfig(), 10.0, 2, layout=ObservationLayout(preview=5))
     obs = torch.randn(16, 9)
     expected = agent.actor(TensorDict({"observation": obs}, [16]))["action"]
     export_policy(agent.policy(), tmp_path / "policy", {"dt": 0.1, "n_substeps": 10, "u_max": 10.0,

@@ -47,3 +47,32 @@ def test_report_of_an_empty_directory_says_so(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_:
         report_app.main([str(tmp_path)])
     assert exit_.value.code == 2 and "no metrics.csv under" in capsys.readouterr().err
+
+
+def test_the_suite_runs_every_controller_at_both_headings_into_one_table(tmp_path, capsys):
+    """`ahc-evaluate --config-name suite` (cut to two controllers, two seas, 200 s) and its report: one row
+    per controller, a column per heading and sea with the fraction of the bound, the worst fraction, and
+    the per-case tables at 135 deg only."""
+    root = tmp_path / "suite"
+    proc = run_app("evaluate", "--config-name", "suite", "controller=pd,lqi", "waves.duration=200", "threads=1",
+                   "sea_state=paper", "~sea_state.slight", "~sea_state.very_rough", f"hydra.sweep.dir={root}")
+    assert proc.returncode == 0, proc.stderr
+    results = pd.concat([pd.read_csv(p) for p in sorted(root.glob("*/metrics.csv"))])
+    assert len(results) == 8 and set(results["heading_deg"]) == {135.0, 90.0} and set(results["seed"]) == {5000}
+    report_app.main([str(root)])
+    capsys.readouterr()
+    table = pd.read_csv(root / "report" / "table_suite.csv")
+    rows = results.set_index(["controller", "heading_deg", "sea_state"])
+    got = table.set_index(["controller", "heading_deg", "sea_state"])
+    for key in rows.index:
+        assert got.loc[key, "compensation_pct"] == pytest.approx(rows.loc[key, "compensation_pct"])
+        assert got.loc[key, "fraction_of_oracle"] == pytest.approx(
+            rows.loc[key, "compensation_pct"] / rows.loc[key, "oracle_pct"])
+    beam = results[results["heading_deg"] == 90.0].set_index(["controller", "sea_state"])["compensation_pct"]
+    assert beam["lqi", "rough"] > beam["pd", "rough"] + 2  # the beam sea separates the laws (issue 15's table)
+    report = (root / "report" / "report.md").read_text()
+    worst = (results["compensation_pct"] / results["oracle_pct"]).groupby(results["controller"]).min()
+    assert f"| {worst['pd']:.3f} |" in report and "(figures/suite.png)" in report
+    per_case = pd.read_csv(root / "report" / "table_compensation.csv").set_index("controller")
+    at_135 = results[(results["heading_deg"] == 135.0) & (results["controller"] == "pd")]
+    assert per_case.loc["pd", "rough"].startswith(f"{at_135.set_index('sea_state').loc['rough', 'compensation_pct']:.2f} (1)")

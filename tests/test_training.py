@@ -70,6 +70,38 @@ def test_smoke_training_writes_a_policy_the_evaluation_loads(tmp_path, agent):
     np.testing.assert_allclose(evaluated["oracle_pct"], metrics["oracle_pct"], rtol=1e-6)  # same histories
 
 
+def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
+    """train_seas=all_seas, 3 frames of history with the drive's signals, validation at two headings:
+    pool.csv, the validation per sea and heading (validation.csv and learning_curve.rrd), the layout in
+    policy.json, and ahc-evaluate rebuilding the same input (the final numbers reproduced)."""
+    import rerun as rr
+
+    out = tmp_path / "allsea"
+    proc = _train(out, "agent=ddpg_error", "agent.history=3", "env.observe_drive=true", "train_seas=all_seas",
+                  "train_seas.seas=[moderate,very_rough]", "train.pool_records=6", "train.pool_duration=400",
+                  "train.select_on=all",
+                  "validation.headings=[135,90]", "final.headings=[90]", "~sea_state.slight", "~sea_state.rough")
+    assert proc.returncode == 0, proc.stderr
+    pool = pd.read_csv(out / "pool.csv")
+    assert len(pool) == 6 and pool["heading_deg"].between(90, 180).all() and pool["z_rms_m"].gt(0).all()
+    validation = pd.read_csv(out / "validation.csv")
+    assert len(validation) == 2 * 2 * 2 and set(validation["heading_deg"]) == {135.0, 90.0}
+    best = validation.groupby("frames")["compensation_pct"].mean().idxmax()  # select_on=all: the mean of every run
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["frames"] == best and meta["observation"] == {"preview": 0, "drive": True, "history": 3, "width": 18}
+    assert meta["onnx"]["n_obs"] == 18 and meta["trained_on"]["kind"] == "random"
+    entities = {c.entity_path for c in rr.chunk.RrdReader(out / "learning_curve.rrd").stream()}
+    assert {"/validation/moderate/90deg", "/validation/very_rough/135deg", "/learning/reward"} <= entities
+    metrics = pd.read_csv(out / "metrics.csv")
+    assert list(metrics["heading_deg"]) == [90.0, 90.0]
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+                 f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1",
+                 "ship.heading_deg=90", "~sea_state.slight", "~sea_state.rough")
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+
+
 def test_a_killed_run_resumes_to_the_same_counters(tmp_path):
     full = _train(tmp_path / "full")
     assert full.returncode == 0, full.stderr
@@ -150,17 +182,21 @@ def test_actor_out_init_sets_the_output_layers_range():
 def test_pool_scale_multiplies_each_training_history_by_its_own_gain():
     """[1, 1] leaves the sea as it is; [lo, hi] scales each record (heave, rate and preview together)
     by one gain in [lo, hi], log-uniform: the records are proportional to the unscaled ones."""
+    from ahc.agents.pool import training_pool
     from ahc.agents.training import TrainConfig
-    from ahc.apps.train import training_pool
     from ahc.config import build_heave_model
+    from ahc.ocean.sea_distribution import TrainingSeas
     from ahc.ocean.spectra import PAPER_SEA_STATES
     from ahc.prediction.preview import PreviewConfig
 
     model = build_heave_model(PAPER_SEA_STATES["moderate"], {}, {})
     preview = PreviewConfig(steps=3, stride=2)
-    base = training_pool(model, TrainConfig(pool_records=64, pool_duration=50.0), 0.1, 0, preview)._zz
-    scaled = training_pool(model, TrainConfig(pool_records=64, pool_duration=50.0, pool_scale=[0.5, 3.0]), 0.1, 0,
-                           preview)._zz
+
+    def pool(**train):
+        cfg = TrainConfig(pool_records=64, pool_duration=50.0, **train)
+        return training_pool(TrainingSeas(), PAPER_SEA_STATES, model, cfg, 0.1, 0, preview, 1.125)[0]._zz
+
+    base, scaled = pool(), pool(pool_scale=[0.5, 3.0])
     gain = scaled[..., 0].abs().amax(1) / base[..., 0].abs().amax(1)
     torch.testing.assert_close(scaled, base * gain[:, None, None], rtol=1e-5, atol=1e-7)
     assert gain.min() >= 0.5 and gain.max() <= 3.0 and gain.max() / gain.min() > 3  # spread over the range

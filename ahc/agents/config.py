@@ -23,6 +23,8 @@ class AgentConfig:
     what it learns in one sea scales to calmer and rougher ones (docs/training.md);
     actor_out_init: the actor's output layer starts uniform in +-this (DDPG's 3e-3, Lillicrap et al.
     2016), so that the tanh starts unsaturated; null: PyTorch's default initialisation;
+    history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
+    1 = the current one only, the paper);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
 
@@ -41,6 +43,7 @@ class AgentConfig:
     obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
     actor_bias: bool = True
     actor_out_init: float | None = None
+    history: int = 1
     policy_noise: float = 0.2
     noise_clip: float = 0.5
     policy_delay: int = 2
@@ -65,7 +68,7 @@ class AgentConfig:
                 raise ValueError(f"agent.{key} must be a finite number >= 0, got {v!r}")
         if not (0 < self.tau <= 1 and 0 < self.gamma < 1):
             raise ValueError(f"agent.tau must be in (0, 1] and agent.gamma in (0, 1), got {self.tau}, {self.gamma}")
-        for key in ("batch_size", "buffer_size", "policy_delay"):
+        for key in ("batch_size", "buffer_size", "policy_delay", "history"):
             v = getattr(self, key)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"agent.{key} must be an integer >= 1, got {v!r}")

@@ -10,8 +10,9 @@ Outside ahc: ``torch.export.load("policy.pt2").module()(obs)``, or with numpy an
 ``InferenceSession("policy.onnx").run(["action"], {"observation": obs})`` (docs/deployment.md).
 The observation (B, n_obs) float32, any batch size, is the env's [z_w - r, zdot_w - rdot, z_winch,
 zdot_winch] [m, m/s] at t_k, followed by the heave preview that ``policy.json``'s ``preview``
-describes (`ahc.prediction.PreviewConfig`) if it has one; the action u_p (B, 1) in [-u_max, u_max]
-is held over dt. `export_onnx` adds policy.onnx to a folder that only has policy.pt2.
+describes (`ahc.prediction.PreviewConfig`) if it has one, the drive's signals and the frames of
+history that its ``observation`` entry records (`ahc.envs.observation.ObservationLayout`); the action
+u_p (B, 1) in [-u_max, u_max] is held over dt. `export_onnx` adds policy.onnx to a folder that only has policy.pt2.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from typing import Iterator
 
 import torch
 
+from ahc.envs.observation import ObservationLayout
 from ahc.runinfo import atomic_path, atomic_write_bytes
 
 PROGRAM, META, ONNX = "policy.pt2", "policy.json", "policy.onnx"
@@ -59,7 +61,7 @@ def export_policy(policy: torch.nn.Module, folder: str | Path, meta: dict, onnx:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     batch = torch.export.Dim("batch", min=1)
-    n_obs = 4 + int(meta.get("preview", {}).get("steps", 0))
+    n_obs = ObservationLayout.from_meta(meta).width
     program = torch.export.export(policy.eval(), (torch.zeros(2, n_obs),), dynamic_shapes=({0: batch},))
     onnx_bytes, onnx_meta = _to_onnx(program) if onnx else (None, None)
     (folder / ONNX).unlink(missing_ok=True)

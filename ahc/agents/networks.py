@@ -1,7 +1,7 @@
 """The paper's networks (section 4), composed from TorchRL modules.
 
-Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] -> (optional fixed scaling) ->
-MLP 4 -> 256 -> 256 -> 1 (ReLU) -> ``TanhModule`` to [-u_max, u_max]. Critic: the observation through
+Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (and what `ObservationLayout` adds:
+preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) -> ``TanhModule`` to [-u_max, u_max]. Critic: the observation through
 a 64-unit branch and the action through a 32-unit branch, concatenated, then 512 units, then Q
 (the paper's text); ``critic: paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
 """
@@ -17,6 +17,8 @@ from torch import nn
 from torchrl.data import Bounded
 from torchrl.modules import MLP, ProbabilisticActor, TanhModule, TanhNormal, ValueOperator
 
+from ahc.envs.observation import DRIVE_CHANNELS, ObservationLayout
+
 #: critic variant -> (state branch, action branch, joint layers)
 CRITICS = {
     "paper": ((64,), (32,), (512,)),
@@ -25,23 +27,25 @@ CRITICS = {
 
 
 class ObservationScale(nn.Module):
-    """The networks' input features: (obs @ map) / scale. ``features='paper'``: map = identity (the
-    observation as it is); ``'error'``: the first two become z_w + z_winch and zdot_w + zdot_winch,
-    the compensated motion and its rate that the reward measures. The scale (1 = none) has 4
-    numbers, one per feature of [z_w or e, zdot_w or edot, z_winch, zdot_winch]; heave-preview
-    features (n_obs > 4) share z_winch's. z and zdot differ by orders of magnitude between sea
-    states and the compensated motion is millimetres: a network learns faster on features of order one."""
+    """The networks' input features: (obs @ map) / scale, frame by frame (`ObservationLayout`).
+    ``features='paper'``: map = identity (the observation as it is); ``'error'``: a frame's first two
+    become z_w + z_winch and zdot_w + zdot_winch, the compensated motion and its rate that the reward
+    measures. The scale (1 = none) has 4 numbers, one per measurement of [z_w or e, zdot_w or edot,
+    z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two (already fractions
+    of their limits) are not scaled. z and zdot differ by orders of magnitude between sea states and
+    the compensated motion is millimetres: a network learns faster on features of order one."""
 
-    def __init__(self, scale: Sequence[float], n_obs: int = 4, features: str = "paper"):
+    def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(), features: str = "paper"):
         super().__init__()
         scale = torch.as_tensor(scale, dtype=torch.float32)
         if scale.shape != (4,) or not bool(torch.isfinite(scale).all() and (scale > 0).all()):
             raise ValueError(f"agent.obs_scale must be 4 finite numbers > 0, got {scale.tolist()}")
-        matrix = torch.eye(n_obs)
+        frame = torch.eye(layout.frame)
         if features == "error":
-            matrix[2, 0] = matrix[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
-        self.register_buffer("scale", torch.cat([scale, scale[2].repeat(n_obs - 4)]))
-        self.register_buffer("map", matrix)
+            frame[2, 0] = frame[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
+        frame_scale = torch.cat([scale, scale[2].repeat(layout.preview), torch.ones(DRIVE_CHANNELS * layout.drive)])
+        self.register_buffer("scale", frame_scale.repeat(layout.history))
+        self.register_buffer("map", torch.block_diag(*[frame] * layout.history))
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return (obs @ self.map) / self.scale
@@ -55,13 +59,13 @@ class TwoBranchCritic(nn.Module):
     """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU)."""
 
     def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0,
-                 n_obs: int = 4, features: str = "paper"):
+                 layout: ObservationLayout = ObservationLayout(), features: str = "paper"):
         super().__init__()
         if variant not in CRITICS:
             raise ValueError(f"agent.critic must be one of {list(CRITICS)}, got {variant!r}")
         state, action, joint = CRITICS[variant]
-        self.scale, self.u_max = ObservationScale(obs_scale, n_obs, features), float(u_max)
-        self.state = MLP(in_features=n_obs, out_features=state[-1], num_cells=list(state[:-1]),
+        self.scale, self.u_max = ObservationScale(obs_scale, layout, features), float(u_max)
+        self.state = MLP(in_features=layout.width, out_features=state[-1], num_cells=list(state[:-1]),
                          activation_class=nn.ReLU, activate_last_layer=True)
         self.action = MLP(in_features=1, out_features=action[-1], num_cells=list(action[:-1]),
                           activation_class=nn.ReLU, activate_last_layer=True)
@@ -84,9 +88,12 @@ def _actor_mlp(n_obs: int, n_out: int, hidden: Sequence[int], bias: bool, out_in
 
 
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-               n_obs: int = 4, features: str = "paper", bias: bool = True, out_init: float | None = None):
-    """Deterministic actor: ``observation`` (n_obs) -> ``param`` (MLP) -> ``action`` (TanhModule, [-u_max, u_max])."""
-    net = nn.Sequential(ObservationScale(obs_scale, n_obs, features), _actor_mlp(n_obs, 1, hidden, bias, out_init))
+               layout: ObservationLayout = ObservationLayout(), features: str = "paper", bias: bool = True,
+               out_init: float | None = None):
+    """Deterministic actor: ``observation`` (layout.width) -> ``param`` (MLP) -> ``action`` (TanhModule,
+    [-u_max, u_max])."""
+    net = nn.Sequential(ObservationScale(obs_scale, layout, features),
+                        _actor_mlp(layout.width, 1, hidden, bias, out_init))
     return TensorDictSequential(
         TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
         TanhModule(in_keys=["param"], out_keys=["action"], low=-u_max, high=u_max),
@@ -94,12 +101,13 @@ def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Se
 
 
 def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
-                   n_obs: int = 4, features: str = "paper", bias: bool = True, out_init: float | None = None):
+                   layout: ObservationLayout = ObservationLayout(), features: str = "paper", bias: bool = True,
+                   out_init: float | None = None):
     """Stochastic actor for SAC: the same MLP with two outputs (loc, softplus scale) and a TanhNormal
     on [-u_max, u_max]; its deterministic action is u_max tanh(loc)."""
     net = nn.Sequential(
-        ObservationScale(obs_scale, n_obs, features),
-        _actor_mlp(n_obs, 2, hidden, bias, out_init),
+        ObservationScale(obs_scale, layout, features),
+        _actor_mlp(layout.width, 2, hidden, bias, out_init),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
     return ProbabilisticActor(
@@ -110,9 +118,10 @@ def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden
     )
 
 
-def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, n_obs: int = 4,
-                features: str = "paper") -> ValueOperator:
-    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, n_obs, features), in_keys=["observation", "action"])
+def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4,
+                layout: ObservationLayout = ObservationLayout(), features: str = "paper") -> ValueOperator:
+    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, layout, features),
+                         in_keys=["observation", "action"])
 
 
 class DeterministicPolicy(nn.Module):
@@ -140,6 +149,11 @@ class DeterministicPolicy(nn.Module):
         weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
         weights[0] = weights[0] @ net[0].input_matrix().T  # the feature map folded into the first layer
         return cls(weights, biases, u_max)
+
+    @property
+    def n_inputs(self) -> int:
+        """The observation width it takes."""
+        return int(self.w0.shape[0])
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
         buffers, h = self._buffers, observation

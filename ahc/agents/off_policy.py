@@ -13,6 +13,7 @@ from torchrl.objectives import DDPGLoss, SACLoss, SoftUpdate, TD3Loss
 
 from ahc.agents.config import AgentConfig
 from ahc.agents.networks import DeterministicPolicy, make_actor, make_critic, make_sac_actor
+from ahc.envs.observation import ObservationLayout
 
 
 @dataclass
@@ -56,18 +57,20 @@ class Agent:
         return {k: float(v.detach()) for k, v in losses.items() if k.startswith("loss")}
 
     def policy(self) -> DeterministicPolicy:
-        """A snapshot of the deterministic actor as a plain module obs (B, 4) -> u_p (B, 1)."""
+        """A snapshot of the deterministic actor as a plain module obs (B, n_obs) -> u_p (B, 1)."""
         return DeterministicPolicy.from_actor(self.actor, self.u_max)
 
 
-def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu", n_obs: int = 4) -> Agent:
-    """The agent of ``cfg`` for observations of n_obs features (4, plus a heave preview's). The Adam
-    optimisers are fused (one kernel per step for all parameters: 20-25 % off an update on CPU)."""
+def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu",
+               layout: ObservationLayout = ObservationLayout()) -> Agent:
+    """The agent of ``cfg`` for observations laid out as ``layout`` (the 4 measurements, a heave preview's,
+    the drive's, frames of history). The Adam optimisers are fused (one kernel per step for all
+    parameters: 20-25 % off an update on CPU)."""
     spec = Bounded(-u_max, u_max, shape=(1,))
     make = make_sac_actor if cfg.kind == "sac" else make_actor
-    actor = make(u_max, cfg.obs_scale, n_obs=n_obs, features=cfg.features, bias=cfg.actor_bias,
+    actor = make(u_max, cfg.obs_scale, layout=layout, features=cfg.features, bias=cfg.actor_bias,
                  out_init=cfg.actor_out_init)
-    critic = make_critic(cfg.critic, u_max, cfg.obs_scale, n_obs, cfg.features)
+    critic = make_critic(cfg.critic, u_max, cfg.obs_scale, layout, cfg.features)
     alpha_optim = None
     if cfg.kind == "sac":  # the actor samples its own exploration
         loss = SACLoss(actor, critic, num_qvalue_nets=2, delay_actor=False, delay_qvalue=True,

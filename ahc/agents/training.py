@@ -22,11 +22,12 @@ import pandas as pd
 from torchrl.checkpoint import Checkpoint, GlobalRNGState, RunCheckpointer, StopOnSignal
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
-from torchrl.envs import InitTracker, TransformedEnv
+from torchrl.envs import Compose, InitTracker, TransformedEnv
 
 from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.observation import history_transform
 from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
 from ahc.runinfo import atomic_write_csv
@@ -45,7 +46,8 @@ class TrainConfig:
     uniform random actions first; utd_ratio: gradient updates per transition; pool_records,
     pool_duration [s]: the training histories (the paper: one of 300 s); eval_every: transitions
     between held-out evaluations; checkpoint_every: transitions between checkpoints; select_on: the
-    sea state whose held-out compensation selects the best policy; sea_state: the training sea;
+    sea state whose held-out compensation (mean over its headings) selects the best policy, or ``all``
+    (the mean over every held-out run); sea_state: the training sea (``train_seas=fixed``);
     pool_scale: [lo, hi], each training history's amplitude is multiplied by a factor drawn
     log-uniformly in it ([1, 1]: the sea as it is; > 1 reaches the rope-speed limit of a calmer sea)."""
 
@@ -144,13 +146,16 @@ class Trainer:
             self.pool, self.env_cfg, self.winch, batch_size=self.cfg.envs, noise=self.noise,
             disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames,
         )
-        return TransformedEnv(env, InitTracker())  # is_init: the OU noise restarts with each episode
+        if self.agent.config.history == 1:
+            return TransformedEnv(env, InitTracker())  # is_init: the OU noise restarts with each episode
+        return TransformedEnv(env, Compose(InitTracker(), history_transform(self.agent.config.history)))
 
     def evaluate(self) -> pd.DataFrame:
         """The deterministic policy on the held-out histories: one row per sea state and seed."""
         exo = self.validation
         rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max,
-                            preview=self.preview)
+                            preview=self.preview, drive=self.env_cfg.observe_drive,
+                            history=self.agent.config.history)
         table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
                               self.env_cfg.u_max, self.settle_s)
         table.insert(0, "frames", self.state.frames)
@@ -190,7 +195,8 @@ class Trainer:
     def _evaluate_and_select(self, meta: dict) -> float:
         table = self.evaluate()
         self.state.validation.extend(table.to_dict("records"))
-        score = float(table.loc[table["sea_state"] == self.cfg.select_on, "compensation_pct"].mean())
+        rows = table if self.cfg.select_on == "all" else table[table["sea_state"] == self.cfg.select_on]
+        score = float(rows["compensation_pct"].mean())
         if score > self.state.best:
             self.state.best, self.state.best_frames = score, self.state.frames
             export_policy(self.agent.policy(), self.out / "policy",
@@ -200,9 +206,9 @@ class Trainer:
 
     def run(self, meta: dict, progress: bool = True) -> RunState:
         """Train to cfg.total_frames (or until SIGINT/SIGTERM, then checkpoint and stop)."""
-        if self.cfg.select_on not in self.validation.sea_states:
-            raise ValueError(f"train.select_on = {self.cfg.select_on!r} is not an evaluated sea state: "
-                             f"{sorted(set(self.validation.sea_states))}")
+        if self.cfg.select_on != "all" and self.cfg.select_on not in self.validation.sea_states:
+            raise ValueError(f"train.select_on = {self.cfg.select_on!r} is not an evaluated sea state "
+                             f"{sorted(set(self.validation.sea_states))} or 'all'")
         self.checkpointer.restore()
         self.agent.updates = self.state.updates  # TD3's delayed actor updates keep their phase
         remaining = self.cfg.total_frames - self.state.frames

@@ -27,6 +27,7 @@ from ahc.config import (
     build_scenario, build_sea_states, build_seeds, build_traces, build_winch, refuse_unknown, to_dict,
 )
 from ahc.agents.export import BUILTIN, load_policy
+from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
     run_mpc, scored, signals, synthetic_heave, trace_dict, with_oracle,
@@ -64,9 +65,12 @@ def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
     path = str(values.get("path"))
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
-    preview = build_preview(meta.get("preview"))
-    return Runner(str(meta.get("agent", "policy")), float(meta["dt"]), u_max,
-                  lambda exo: run_actor(policy, exo, winch, steps, u_max, preview=preview))
+    preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
+    # a shipped policy by its name (ddpg, ddpg_allsea, ...), a trained one by its agent (ddpg, td3, sac)
+    name = path[len(BUILTIN):] if path.startswith(BUILTIN) else str(meta.get("agent", "policy"))
+    return Runner(name, float(meta["dt"]), u_max,
+                  lambda exo: run_actor(policy, exo, winch, steps, u_max, preview=preview, drive=layout.drive,
+                                        history=layout.history))
 
 
 def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
@@ -87,7 +91,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
             print(report)
         record_dt = h.dt
         z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, dt)
-        seas, runs = (str(cfg.heave.name),) * len(seeds), tuple(seeds)
+        seas, runs, headings = (str(cfg.heave.name),) * len(seeds), tuple(seeds), None
         z, zdot = z.repeat(len(seeds), 0), zdot.repeat(len(seeds), 0)
     else:
         waves = to_dict(cfg.waves)
@@ -95,6 +99,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         seas_cfg = build_sea_states(cfg.sea_state)
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
+        headings = [next(iter(models.values())).heading_deg] * len(seas)
     settle_s = cfg.settle_s
     n_record = (z.shape[1] - 1) // check_stride(record_dt, dt) + 1
     scored(settle_s, record_dt, n_record)  # before the runs
@@ -103,6 +108,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     exo = exogenous(
         seas, runs, z, zdot, record_dt, dt,
         None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
+        headings,
     )
     sig = signals(exo, controller.run(exo))
     table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max, settle_s)

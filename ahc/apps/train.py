@@ -10,7 +10,7 @@
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from pathlib import Path
 
 import hydra
@@ -23,41 +23,24 @@ from omegaconf import DictConfig, OmegaConf
 from torchrl.checkpoint import resolve_checkpoint_path, resume_config
 
 from ahc.agents import AgentConfig, load_policy, make_agent
+from ahc.agents.pool import training_pool
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
-    build, build_disturbance, build_env_config, build_heave_model, build_noise, build_oracle, build_preview,
-    build_sea_states, build_seeds, build_winch, to_dict,
+    build, build_disturbance, build_env_config, build_headings, build_heave_model, build_noise, build_oracle,
+    build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
-from ahc.envs import RecordedHeave
+from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Scenario, exogenous, metrics_table, run_actor, scored, signals, synthetic_heave, with_oracle,
 )
 from ahc.evaluation.traces import write_learning_curve
-from ahc.ocean.ship_motion import WinchHeaveModel
-from ahc.prediction.preview import PreviewConfig
+from ahc.ocean.sea_distribution import build_training_seas
 from ahc.runinfo import atomic_write_csv, write_run_record
 from ahc.tracking import build_logger_config, close_logger, final_scalars, log_hparams, log_scalars, run_name
 
 
 def build_agent_config(node) -> AgentConfig:
     return build(AgentConfig, node, "agent")
-
-
-def training_pool(
-    model: WinchHeaveModel, cfg: TrainConfig, dt: float, seed: int, preview: PreviewConfig,
-) -> RecordedHeave:
-    """cfg.pool_records histories of cfg.pool_duration s at dt [s] from the training sea's model, each
-    times its amplitude gain (log-uniform in cfg.pool_scale), with their perfect preview channels."""
-    records = model.sample(cfg.pool_records, cfg.pool_duration, dt, torch.Generator().manual_seed(seed))
-    lo, hi = cfg.pool_scale
-    gain = torch.empty(cfg.pool_records, 1, dtype=records.z.dtype).uniform_(
-        math.log(lo), math.log(hi), generator=torch.Generator().manual_seed(seed + 1)).exp()
-    z, zdot = records.z * gain, records.zdot * gain
-    ahead = None  # the pool's preview, from its noise-free records
-    if preview.steps:
-        z64 = z.double().numpy()
-        ahead = torch.as_tensor(preview.channels(z64, z64, dt), dtype=z.dtype)
-    return RecordedHeave(z, zdot, dt, random_window=True, preview=ahead)
 
 
 def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
@@ -76,24 +59,37 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     if train_sea not in seas:
         raise ValueError(f"train.sea_state = {train_sea!r} must be one of the sea_state entries {list(seas)}")
     models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas.items()}
+    ship_heading = models[train_sea].heading_deg
+    train_seas = build_training_seas(cfg.get("train_seas"), seas, ship_heading)
     noise, dist = build_noise(cfg.noise, env_cfg.dt), build_disturbance(cfg.disturbance, env_cfg.dt)
     spectra = (None if noise is None else noise.spectrum, None if dist is None else dist.spectrum)
 
     def held_out(node, key):
+        """Every sea state at every heading of node.headings (null: the ship's), sea states outer."""
         seeds = build_seeds(node.seeds, f"{key}.seeds")
-        return exogenous(*synthetic_heave(models, seeds, float(node.duration), env_cfg.dt, env_cfg.dt), env_cfg.dt,
-                         env_cfg.dt, *spectra)
+        headings = build_headings(node.get("headings"), f"{key}.headings", ship_heading)
+        parts = [synthetic_heave({name: dataclasses.replace(m, heading_deg=h) for name, m in models.items()},
+                                 seeds, float(node.duration), env_cfg.dt, env_cfg.dt) for h in headings]
+        runs = [h for h in headings for _ in parts[0][0]]
+        return exogenous(sum((p[0] for p in parts), ()), sum((p[1] for p in parts), ()),
+                         np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
+                         env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
 
     preview = build_preview(cfg.get("preview"))
     settle_s = cfg.get("settle_s", 0.0)  # a run recorded before the key scored whole histories
     for key in ("validation", "final"):  # refuse a settle time as long as a held-out history before training
         scored(settle_s, env_cfg.dt, int(float(cfg[key].duration) / env_cfg.dt) + 1)
-    pool = training_pool(models[train_sea], train_cfg, env_cfg.dt, int(cfg.seed), preview)
-    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, n_obs=4 + preview.steps)
+    pool, pool_rows = training_pool(train_seas, seas, models[train_sea], train_cfg, env_cfg.dt, int(cfg.seed), preview,
+                                    winch.max_rope_speed)
+    atomic_write_csv(out / "pool.csv", pool_rows)
+    print(f"training pool: {train_cfg.pool_records} histories of {train_cfg.pool_duration:g} s "
+          f"({train_seas.kind}) synthesised in {pool_rows.attrs['synthesis_s']:.1f} s; {out / 'pool.csv'}")
+    layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history)
+    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout)
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
-            "trained_on": train_sea, "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed),
-            "heave_rate": env_cfg.heave_rate,
-            "preview": preview.to_dict()}
+            "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
+            "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
+            "preview": preview.to_dict(), "observation": layout.to_dict()}
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
@@ -104,11 +100,14 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     try:
         if tracking.log_hparams:
             log_hparams(trainer.logger, cfg)
+        log_scalars(trainer.logger, {"pool_synthesis_s": pool_rows.attrs["synthesis_s"]}, step=0)
         state = trainer.run(meta, progress=bool(cfg.progress))
-        write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"))
+        validation = pd.read_csv(out / "validation.csv") if (out / "validation.csv").is_file() else None
+        write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"), validation=validation)
         policy, _ = load_policy(out / "policy")
         exo = held_out(cfg.final, "final")
-        rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview)
+        rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
+                            drive=env_cfg.observe_drive, history=agent_cfg.history)
         table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max, settle_s)
         table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
         choices = choices or {}

@@ -9,6 +9,8 @@ With a reference (a commanded payload offset r(t), e.g. offset tracking) the obs
 z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
 computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(..., preview=)`)
 appends its P channels, the previewed z_winch(t_k + j stride dt), to the observation: (B, 4 + P).
+``env.observe_drive`` appends the drive's own signals after them, sat(x_p) / x_p_max and zdot_w / v_max
+(true values: the swash sensor and the drum encoder, no MRU noise), as `ahc.envs.observation` lays out.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from ahc.envs.reward import REWARDS, compensation_reward, squared_reward
+from ahc.envs.observation import ObservationLayout
+from ahc.envs.reward import REWARDS, compensation_reward, heave_rms, relative_reward, squared_reward
 from ahc.envs.sources import HeaveSource, SignalSource
 from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 
@@ -43,9 +46,11 @@ class EnvConfig:
     'forward_difference' ((z[k+1]-z[k])/dt as the paper's code observed: half a step of future);
     kernel: how a step is computed, 'numba' (one compiled loop, CPU only; ahc.envs.fused_step),
     'torch' (batched tensor operations, any device) or 'auto' (numba on CPU, else torch); the two
-    agree to rounding (tested); reward: 'paper' (eq. 26) or 'squared' (-(e / reward_scale)^2, e the
+    agree to rounding (tested); reward: 'paper' (eq. 26), 'squared' (-(e / reward_scale)^2, e the
     compensated motion: its episode mean is the compensated mean square, what the heave compensation %
-    measures); reward_scale [m]: the squared reward's error scale.
+    measures) or 'relative' (-(e / sigma_z)^2 within sigma_z, linear beyond; sigma_z the RMS heave of
+    the env's episode history: the episode mean is -(1 - compensation)^2 in every sea); reward_scale [m]: the squared reward's scale; observe_drive: append the drive's
+    swash angle and rope speed against their limits to the observation (`ahc.envs.observation`).
     """
 
     dt: float = 0.1
@@ -57,6 +62,7 @@ class EnvConfig:
     kernel: str = "auto"
     reward: str = "paper"
     reward_scale: float = 0.05
+    observe_drive: bool = False
 
     def __post_init__(self) -> None:
         for key in ("dt", "u_max", "reward_scale"):
@@ -77,6 +83,8 @@ class EnvConfig:
             raise ValueError(f"env.kernel must be one of {KERNELS}, got {self.kernel!r}")
         if self.reward not in REWARDS:
             raise ValueError(f"env.reward must be one of {REWARDS}, got {self.reward!r}")
+        if not isinstance(self.observe_drive, bool):
+            raise ValueError(f"env.observe_drive must be true or false, got {self.observe_drive!r}")
 
 
 @dataclass
@@ -149,9 +157,12 @@ class HeaveCompensationEnv(EnvBase):
             maps = [t.numpy() for t in self.stepper.held_maps()]
             self._numba = (fused_step.env_step, maps, *map(real, (winch.x_p_max, config.u_max, config.dt)),
                            real(REWARD_THRESHOLD), [t.numpy() for t in reward_coefficients(dtype)],
-                           real(config.reward_scale if config.reward == "squared" else 0.0))
+                           real({"squared": config.reward_scale, "relative": 1.0}.get(config.reward, 0.0)))
         self.rng = torch.Generator()
         self.n_preview = int(getattr(heave, "preview_channels", 0))
+        self.layout = ObservationLayout(preview=self.n_preview, drive=config.observe_drive)
+        self._drive_scale = torch.tensor([[1.0 / winch.x_p_max], [1.0 / winch.max_rope_speed]], dtype=dtype,
+                                         device=self.device)
         self._make_specs(batch_size)
         b, dev = batch_size, self.device
         # Heave records one sample longer than the episode when the rate is a forward difference.
@@ -169,6 +180,7 @@ class HeaveCompensationEnv(EnvBase):
         self._preview = None if not self.n_preview else torch.zeros(
             self._n_heave, self.n_preview, b, dtype=dtype, device=dev)
         self._no_ref = torch.zeros(2, b, dtype=dtype, device=dev)
+        self._sigma = torch.ones(b, dtype=dtype, device=dev)  # the relative reward's heave RMS per env [m]
         self._none = torch.zeros(0, b, dtype=dtype, device=dev).numpy() if self._numba else None  # absent source
         self.set_seed(secrets.randbits(32) if seed is None else seed)  # leaves torch's global RNG alone
 
@@ -176,7 +188,7 @@ class HeaveCompensationEnv(EnvBase):
     def _make_specs(self, b: int) -> None:
         f, dev = self.dtype, self.device
         self.observation_spec = Composite(
-            observation=Unbounded(shape=(b, 4 + self.n_preview), dtype=f, device=dev),
+            observation=Unbounded(shape=(b, self.layout.frame), dtype=f, device=dev),
             winch_state=Unbounded(shape=(b, 4), dtype=f, device=dev),
             heave=Unbounded(shape=(b, 2), dtype=f, device=dev),
             time=Unbounded(shape=(b, 1), dtype=f, device=dev),
@@ -231,8 +243,12 @@ class HeaveCompensationEnv(EnvBase):
         out = self._observe(truncated, heave)
         x, ref = self._now.x, out.get("reference").T
         e = x[:, 3] + heave[0] - ref[0]
-        r = (squared_reward(e, self.config.reward_scale) if self.config.reward == "squared"
-             else compensation_reward(e, x[:, 2] + heave[1] - ref[1]))
+        if self.config.reward == "paper":
+            r = compensation_reward(e, x[:, 2] + heave[1] - ref[1])
+        elif self.config.reward == "relative":
+            r = relative_reward(squared_reward(e, self._sigma))
+        else:
+            r = squared_reward(e, self.config.reward_scale)
         out.set("reward", r[:, None])
         return out
 
@@ -264,12 +280,21 @@ class HeaveCompensationEnv(EnvBase):
                now(self._preview), dt, threshold, slopes, offsets, reward_scale, x_out.numpy(), obs.numpy(),
                reward.view(-1).numpy())
         self._now.x = x_out.T
+        if self.config.reward == "relative":  # the kernel's squared reward at scale 1, divided per env
+            reward = relative_reward(reward / self._sigma[:, None].square())
+        if self.config.observe_drive:
+            obs = torch.cat([obs, self._drive(x_out)])
         return TensorDict(
             {"observation": obs.T, "winch_state": self._now.x, "heave": heave.T, "time": self._time(),
              "reference": ref.T, "done": truncated, "terminated": torch.zeros_like(truncated),
              "truncated": truncated, "reward": reward},
             batch_size=self.batch_size, device=self.device,
         )
+
+    def _drive(self, x: torch.Tensor) -> torch.Tensor:
+        """(2, B) the drive's signals from states x (4, B): sat(x_p) / x_p_max and zdot_w / v_max."""
+        lim = self.winch_params.x_p_max
+        return torch.stack([x[0].clamp(-lim, lim), x[2]]) * self._drive_scale
 
     def _time(self) -> torch.Tensor:
         """(B, 1) each env's current time [s]."""
@@ -282,6 +307,8 @@ class HeaveCompensationEnv(EnvBase):
         n, gen, dev = len(ids), self.rng, self.device
         z, zdot, *preview = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
         self._store(self._heave, ids, torch.stack([z, zdot], dim=-1))
+        if self.config.reward == "relative":
+            self._sigma = self._sigma.index_put((ids.to(self.device),), heave_rms(z).to(self.device, self.dtype))
         if self._preview is not None:
             self._store(self._preview, ids, preview[0])
         if self._noise is not None:
@@ -337,6 +364,8 @@ class HeaveCompensationEnv(EnvBase):
         measured = torch.stack([z_w, zdot_w, heave[0], rate_obs])
         if self._preview is not None:
             measured = torch.cat([measured, self._history(self._preview)])
+        if self.config.observe_drive:
+            measured = torch.cat([measured, self._drive(self._now.x.T)])
         return TensorDict(
             {
                 # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1

@@ -27,6 +27,7 @@ import torch
 
 from ahc.controllers.law import LinearLaw
 from ahc.controllers.mpc import ModelPredictiveController
+from ahc.envs.observation import ObservationLayout
 from ahc.envs.reward import compensation_reward
 from ahc.evaluation import metrics
 from ahc.evaluation.fast_loop import run_linear_law
@@ -52,7 +53,8 @@ class Exogenous:
 
     z, zdot: true winch heave [m], rate [m/s]; noise (B, K, 2) on measured z_w [m], zdot_w [m/s];
     disturbance (B, K) [m/s^2]; reference (B, K, 2) [r (m), rdot (m/s)]; None where absent.
-    stride: samples per record step (metrics grid dt * stride).
+    stride: samples per record step (metrics grid dt * stride); headings: each run's wave heading [deg]
+    (None: not known, e.g. a recorded history).
     """
 
     sea_states: tuple[str, ...]
@@ -64,6 +66,7 @@ class Exogenous:
     noise: np.ndarray | None = None
     disturbance: np.ndarray | None = None
     reference: np.ndarray | None = None
+    headings: tuple[float, ...] | None = None
 
     @property
     def measured_z(self) -> np.ndarray:
@@ -72,7 +75,10 @@ class Exogenous:
 
     @property
     def labels(self) -> list[str]:
-        return [f"{sea}/seed_{seed}" for sea, seed in zip(self.sea_states, self.seeds)]
+        """``sea/seed_N`` per run; ``sea@H deg/seed_N`` when the runs span several headings."""
+        if self.headings is None or len(set(self.headings)) < 2:
+            return [f"{sea}/seed_{seed}" for sea, seed in zip(self.sea_states, self.seeds)]
+        return [f"{sea}@{h:g}deg/seed_{seed}" for sea, h, seed in zip(self.sea_states, self.headings, self.seeds)]
 
 
 def _seed(seed: int, sea_index: int, stream: int) -> int:
@@ -126,9 +132,11 @@ def exogenous(
     noise: FlatSpectrum | None = None,
     disturbance: FlatSpectrum | None = None,
     reference: OffsetProfile | None = None,
+    headings: Sequence[float] | None = None,
 ) -> Exogenous:
     """Complete heave histories (B, K) at dt with noise, disturbance and reference, each realisation
-    seeded from its (seed, sea state) (the sea states' order of first appearance)."""
+    seeded from its (seed, sea state) (the sea states' order of first appearance); headings: each
+    run's wave heading [deg], or None."""
     b, n = z.shape
     duration = (n - 1) * dt
     index = {name: i for i, name in enumerate(dict.fromkeys(sea_states))}
@@ -147,6 +155,7 @@ def exogenous(
     return Exogenous(
         tuple(sea_states), tuple(int(s) for s in seeds), dt, check_stride(record_dt, dt), z, zdot,
         np.stack(nz) if nz else None, np.stack(dist) if dist else None, ref,
+        None if headings is None else tuple(float(h) for h in headings),
     )
 
 
@@ -173,13 +182,22 @@ def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), 
 def run_actor(
     actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
     u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
+    drive: bool = False, history: int = 1,
 ) -> Rollout:
-    """The closed loop of a plain module observation (B, 4 [+ P]) -> u_p (B, 1) (a trained actor) at
+    """The closed loop of a plain module observation (B, n_obs) -> u_p (B, 1) (a trained actor) at
     exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
     with noise, u clipped to u_max, n_substeps winch sub-steps, then the heave preview of `preview`,
-    predicted from the measured heave z_winch + noise) without its per-step TensorDict overhead."""
+    predicted from the measured heave z_winch + noise, then with ``drive`` the drive's signals, and
+    ``history`` frames stacked as `ahc.envs.observation` lays out) without its per-step TensorDict
+    overhead. An actor whose input width (``n_inputs``) differs from that layout is refused."""
     from ahc.winch import WinchStepper
 
+    steps = preview.steps if preview is not None else 0
+    layout = ObservationLayout(preview=steps, drive=drive, history=history)
+    needs = getattr(actor, "n_inputs", layout.width)
+    if needs != layout.width:
+        raise ValueError(f"the policy takes {needs} inputs but this evaluation gives it {layout.describe()}: "
+                         "evaluate it with the preview, drive and history of its policy.json ('observation')")
     b, k = exo.z.shape
     stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=dtype, check_finite=False)
 
@@ -192,21 +210,33 @@ def run_actor(
     r = col(None) if exo.reference is None else col(exo.reference[..., 0])
     rd = col(None) if exo.reference is None else col(exo.reference[..., 1])
     d = None if exo.disturbance is None else col(exo.disturbance)
-    # observation = x @ select + offset: [z_w + noise - r, zdot_w + noise - rdot, z_winch, zdot_winch]
+    # frame = x @ select + offset: [z_w + noise - r, zdot_w + noise - rdot, z_winch, zdot_winch]
     offset = torch.stack([nz - r, nzd - rd, z, zdot], dim=-1)  # (k, b, 4)
     select = torch.zeros(4, 4, dtype=dtype)
     select[3, 0] = select[2, 1] = 1.0
-    if preview is not None and preview.steps:
+    if steps:
         ahead = torch.as_tensor(preview.channels(exo.z, exo.measured_z, exo.dt), dtype=dtype).transpose(0, 1)
         offset = torch.cat([offset, ahead], dim=-1)  # (k, b, 4 + P)
-        select = torch.cat([select, torch.zeros(4, preview.steps, dtype=dtype)], dim=1)
+        select = torch.cat([select, torch.zeros(4, steps, dtype=dtype)], dim=1)
+    if drive:  # zdot_w / v_max from the state; sat(x_p) / x_p_max below
+        rope = torch.zeros(4, 2, dtype=dtype)
+        rope[2, 1] = 1.0 / winch.max_rope_speed
+        offset = torch.cat([offset, torch.zeros(k, b, 2, dtype=dtype)], dim=-1)
+        select = torch.cat([select, rope], dim=1)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
     x = torch.zeros(b, 4, dtype=dtype)
     states = torch.empty(k, b, 4, dtype=dtype)
     actions = torch.empty(k, b, dtype=dtype)
+    frames = None  # (b, history, frame): the last frames, oldest first
+    lim, swash = winch.x_p_max, layout.frame - 2
     for i in range(k):
         states[i] = x
         obs = torch.addmm(offset[i], x, select)
+        if drive:
+            obs[:, swash] = x[:, 0].clamp(-lim, lim) / lim
+        if history > 1:
+            frames = obs[:, None].repeat(1, history, 1) if frames is None else torch.cat([frames[:, 1:], obs[:, None]], 1)
+            obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
         actions[i] = u
         x = stepper.step(x, u, None if d is None else d[i])
@@ -244,19 +274,22 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
 def run_policy(
     policy, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1, u_max: float = 10.0,
     transform=None, dtype: torch.dtype = torch.float64, preview: PreviewConfig | None = None,
+    drive: bool = False,
 ) -> Rollout:
     """The closed loop of any TorchRL policy through `HeaveCompensationEnv` at exo.dt, from rest.
 
-    transform: an env transform the policy needs (e.g. `controller_primer`). Slower than `run_law`
+    transform: an env transform the policy needs (e.g. `controller_primer`, or
+    `ahc.envs.observation.history_transform` for a policy with history). Slower than `run_law`
     (the env's per-step overhead, docs/benchmarks.md) but it runs whatever acts on the env's keys.
-    preview: the heave preview appended to the observation (as `run_actor`).
+    preview: the heave preview appended to the observation (as `run_actor`); drive: the drive's signals too.
     """
     from torchrl.envs import TransformedEnv
 
     from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave, RecordedSignal
 
     b, k = exo.z.shape
-    cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero")
+    cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero",
+                    observe_drive=drive)
 
     def record(x, name):
         return None if x is None else RecordedSignal(torch.as_tensor(x), exo.dt, random_window=False, name=name)
@@ -332,6 +365,8 @@ def metrics_table(
         "mean_reward": sig["reward"].mean(axis=-1),
         "control_dt_s": exo.dt, "duration_s": (k - 1) * record_dt, "settle_s": float(settle_s),
     }
+    if exo.headings is not None:
+        rows["heading_deg"] = exo.headings
     if scenario.reference is not None:
         p = scenario.reference
         t = np.arange(k)[keep] * record_dt
@@ -402,6 +437,7 @@ def psd_table(
         "controller": controller, "scenario": scenario.name,
         "omega_rad_s": np.tile(omega, len(exo.seeds)),
         "psd_compensated": np.asarray(s_comp).reshape(-1), "psd_uncompensated": np.asarray(s_unc).reshape(-1),
+        **({} if exo.headings is None else {"heading_deg": np.repeat(exo.headings, n)}),
     })
 
 

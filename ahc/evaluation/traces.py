@@ -260,10 +260,12 @@ def _chunk_columns(batch: pa.RecordBatch) -> tuple[np.ndarray, np.ndarray]:
 LEARNING_COLUMNS = ("reward", "reward_mean30", "compensation_pct")
 
 
-def write_learning_curve(path: str | Path, curve, application_id: str = "ahc") -> Path:
+def write_learning_curve(path: str | Path, curve, application_id: str = "ahc", validation=None) -> Path:
     """A Rerun recording of a training run's learning curve (a DataFrame with ``episode`` and
     `LEARNING_COLUMNS`): one ``rr.Scalars`` column per entity /learning/<column> on the sequence
-    timeline ``episode`` (the paper's Fig. 6: episode reward and its mean over the last 30)."""
+    timeline ``episode`` (the paper's Fig. 6: episode reward and its mean over the last 30) and, from
+    ``validation`` (validation.csv's rows), the held-out compensation % of every sea state (and heading)
+    as /validation/<sea>[/<heading>deg] on the sequence timeline ``frames``."""
     path = Path(path)
     rec = rr.RecordingStream(application_id, recording_id=uuid.uuid4())
     with atomic_path(path) as tmp:
@@ -275,6 +277,13 @@ def write_learning_curve(path: str | Path, curve, application_id: str = "ahc") -
                 values = np.asarray(curve[column], dtype=np.float64)
                 rec.send_columns(f"/learning/{column}", indexes=[rr.TimeColumn("episode", sequence=episodes)],
                                  columns=rr.Scalars.columns(scalars=values))
+            keys = ["sea_state"] + (["heading_deg"] if validation is not None and "heading_deg" in validation else [])
+            for key, rows in ([] if validation is None else validation.groupby(keys)):
+                key = key if isinstance(key, tuple) else (key,)
+                entity = "/validation/" + "/".join([key[0], *(f"{h:g}deg" for h in key[1:])])
+                rows = rows.groupby("frames")["compensation_pct"].mean()
+                rec.send_columns(entity, indexes=[rr.TimeColumn("frames", sequence=rows.index.to_numpy(np.int64))],
+                                 columns=rr.Scalars.columns(scalars=rows.to_numpy(np.float64)))
         finally:
             rec.disconnect()
     return path

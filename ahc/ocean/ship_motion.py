@@ -140,3 +140,33 @@ class WinchHeaveModel:
         w = np.linspace(max(lo, 1e-4), hi, 20001)
         h = net_heave_transfer(self.rao, w, self.heading_deg, self.crane)
         return float(np.sqrt(np.trapezoid(np.abs(h) ** 2 * self.sea_state.density(w), w)))
+
+
+def sample_mixed(
+    models: Sequence[WinchHeaveModel], duration: float, dt: float, generator: torch.Generator,
+    dtype: torch.dtype = torch.float32,
+) -> HeaveHistory:
+    """One winch heave history per model (each its own sea state, heading and crane) in one batched
+    synthesis: (len(models), duration/dt + 1) at dt [s]. The models must share the synthesis settings
+    (components, band, jitter), so that their components lie on one frequency grid."""
+    if not models:
+        raise ValueError("sample_mixed needs at least one model")
+    first = models[0]
+    settings = ("n_components", "repeat_period", "omega_min", "omega_max", "jitter")
+    for i, m in enumerate(models):
+        for key in settings:
+            if getattr(m, key) != getattr(first, key):
+                raise ValueError(f"model {i} has {key} = {getattr(m, key)!r}, model 0 {getattr(first, key)!r}: "
+                                 "mixed histories share the waves group's synthesis settings")
+    comps = first.components(len(models), duration, dt, generator)
+    grid = comps.index.double().numpy() * comps.d_omega
+    amplitude = torch.as_tensor(np.stack([np.sqrt(2 * m.sea_state.density(grid) * comps.d_omega) for m in models]))
+    omega = comps.omega.numpy()
+    transfer = torch.as_tensor(np.stack([
+        net_heave_transfer(m.rao, omega[b], m.heading_deg, m.crane) for b, m in enumerate(models)]))
+    c = amplitude * torch.exp(1j * comps.phase) * transfer
+    z, zdot = sum_of_cosines(
+        torch.cat([c, 1j * comps.omega * c]), comps.index, comps.jitter.repeat(2, 1), comps.d_omega, dt,
+        int(round(duration / dt)) + 1,
+    ).split(len(models))
+    return HeaveHistory(z.to(dtype), zdot.to(dtype), dt)

@@ -111,3 +111,24 @@ def learning_figure(curves: dict[str, pd.DataFrame], path: Path) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     return _save(fig, path)
+
+
+def suite_figure(table: pd.DataFrame, path: Path) -> Path:
+    """One panel per heading: fraction of the bound (compensation % / oracle %) per sea state, one line
+    per controller (`ahc.reporting.tables.suite_table`)."""
+    rows = table[table["controller"] != "oracle"]
+    heads = sorted(rows["heading_deg"].unique(), reverse=True)
+    seas = [s for s in SEAS if s in set(rows["sea_state"])] + sorted(set(rows["sea_state"]) - set(SEAS))
+    fig, axes = plt.subplots(1, len(heads), figsize=(4.2 * len(heads), 3.4), squeeze=False, sharey=True)
+    for ax, heading in zip(axes[0], heads):
+        for controller, group in rows[rows["heading_deg"] == heading].groupby("controller"):
+            f = group.set_index("sea_state")["fraction_of_oracle"].reindex(seas)
+            ax.plot(np.arange(len(seas)), f.to_numpy(), marker="o", lw=1.2, label=controller)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xticks(np.arange(len(seas)), seas, fontsize=8)
+        ax.set_title(f"heading {heading:g} deg")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("fraction of the bound")
+    axes[0][-1].legend(fontsize=7)
+    fig.suptitle("compensation / optimal bound on the same histories", y=1.04)
+    return _save(fig, path)

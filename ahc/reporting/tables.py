@@ -68,3 +68,51 @@ def format_table3(stats: pd.DataFrame, with_paper: bool = True) -> pd.DataFrame:
             diff = mean.loc[controller] - paper
             out.loc[f"{controller}: ours - paper"] = diff.map(lambda v: "" if pd.isna(v) else f"{v:+.2f}")
     return out
+
+
+def headings(results: pd.DataFrame) -> list[float]:
+    """The wave headings [deg] the runs were evaluated at, sorted high to low (none: [])."""
+    if "heading_deg" not in results:
+        return []
+    return sorted(results["heading_deg"].dropna().unique(), reverse=True)
+
+
+def suite_table(results: pd.DataFrame, scenario: str = "compensation") -> pd.DataFrame:
+    """Per controller, heading [deg] and sea state (the evaluation rows of ``scenario`` that record a
+    heading): mean compensation %, mean fraction_of_oracle, runs n; rows ``oracle``: the bound's mean
+    (fraction 1). Long format, sorted by heading (high to low), sea state, controller."""
+    rows = results[(results["scenario"] == scenario) & results.get("heading_deg", pd.Series(dtype=float)).notna()]
+    if (rows["source"] == "evaluation").any():
+        rows = rows[rows["source"] == "evaluation"]
+    keys = ["controller", "heading_deg", "sea_state"]
+    agg = {"compensation_pct": ("compensation_pct", "mean"), "n": ("compensation_pct", "count")}
+    if "fraction_of_oracle" in rows:
+        agg["fraction_of_oracle"] = ("fraction_of_oracle", "mean")
+    table = rows.groupby(keys).agg(**agg).reset_index()
+    if "oracle_pct" in rows and rows["oracle_pct"].notna().any():
+        bound = rows.dropna(subset=["oracle_pct"]).groupby(["heading_deg", "sea_state", "seed"])["oracle_pct"].mean()
+        bound = bound.groupby(["heading_deg", "sea_state"]).agg(["mean", "count"]).reset_index()
+        bound = bound.rename(columns={"mean": "compensation_pct", "count": "n"})
+        bound.insert(0, "controller", "oracle")
+        bound["fraction_of_oracle"] = 1.0
+        table = pd.concat([table, bound], ignore_index=True)
+    order = {s: i for i, s in enumerate(SEAS)}
+    table["_sea"] = table["sea_state"].map(lambda s: order.get(s, len(order)))
+    table = table.sort_values(["heading_deg", "_sea", "controller"], ascending=[False, True, True])
+    return table.drop(columns="_sea").reset_index(drop=True)
+
+
+def format_suite(table: pd.DataFrame) -> pd.DataFrame:
+    """'compensation % (fraction of the bound)' cells, controllers x '<heading> deg <sea>' columns, and
+    each controller's worst fraction of the bound over them."""
+    frac = table["fraction_of_oracle"] if "fraction_of_oracle" in table else pd.Series(np.nan, index=table.index)
+    cells = table["compensation_pct"].map("{:.2f}".format) + frac.map(lambda f: "" if pd.isna(f) else f" ({f:.3f})")
+    column = table["heading_deg"].map("{:g} deg ".format) + table["sea_state"]
+    wide = pd.DataFrame({"controller": table["controller"], "column": column, "cell": cells})
+    out = wide.pivot(index="controller", columns="column", values="cell")
+    out = out[list(dict.fromkeys(column))].fillna("")
+    if frac.notna().any():
+        worst = pd.DataFrame({"controller": table["controller"], "f": frac}).groupby("controller")["f"].min()
+        out["worst fraction"] = worst.reindex(out.index).map(lambda f: "" if pd.isna(f) else f"{f:.3f}")
+    out.index.name = "controller"
+    return out

@@ -3,7 +3,8 @@
 # features: paper (the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] as it is) or error
 # (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none);
 # actor_bias: false gives a bias-free (positively homogeneous) actor; actor_out_init: the output layer's
-# initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default).
+# initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); history: observation frames the networks
+# see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper).
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -19,6 +20,7 @@ features: paper
 obs_scale: [1.0, 1.0, 1.0, 1.0]
 actor_bias: true
 actor_out_init: null
+history: 1
 policy_noise: 0.2
 noise_clip: 0.5
 policy_delay: 2

@@ -1,0 +1,112 @@
+"""What a policy observes: history frames (CatFrames) aligned in time, the drive's signals, the layout
+recorded with the policy, and refusals when a policy is run without what it needs."""
+
+import numpy as np
+import pytest
+import torch
+from tensordict import TensorDict
+from tensordict.nn import TensorDictModule
+from torchrl.envs import TransformedEnv
+
+from ahc.agents import AgentConfig, load_policy, make_agent
+from ahc.agents.export import export_policy
+from ahc.agents.networks import ObservationScale
+from ahc.config import build_heave_model
+from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.observation import ObservationLayout, history_transform
+from ahc.evaluation.harness import exogenous, run_actor, run_policy, synthetic_heave
+from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.signals import PAPER_NOISE
+from ahc.winch import WinchParams
+
+
+def _records(duration=60.0):
+    models = {s: build_heave_model(PAPER_SEA_STATES[s], {"heading_deg": 90.0}, {}) for s in ("moderate", "very_rough")}
+    return synthetic_heave(models, [3], duration, 0.1, 0.1)
+
+
+def _rollout(history: int, steps: int = 40):
+    _, _, z, zdot = _records()
+    env = HeaveCompensationEnv(RecordedHeave(torch.as_tensor(z), torch.as_tensor(zdot), 0.1),
+                               EnvConfig(episode_steps=300, observe_drive=True), batch_size=2, seed=5,
+                               dtype=torch.float64)
+    if history > 1:
+        env = TransformedEnv(env, history_transform(history))
+
+    def policy(td):  # a fixed law of the true heave rate: both rollouts take the same actions
+        return td.set("action", 8 * torch.tanh(2 * td["heave"][..., 1:]))
+
+    return env.rollout(steps, policy, break_when_any_done=False)
+
+
+def test_history_frames_are_the_last_observations_oldest_first():
+    """Frame j of the stack at step t is the observation at t - (H - 1 - j); before the start the first
+    observation repeats. Compared against the same env without the transform, it fails if shifted by one."""
+    single, stacked = _rollout(1), _rollout(3)
+    obs, f = single["observation"], single["observation"].shape[-1]
+    frames = stacked["observation"].reshape(*obs.shape[:2], 3, f)
+    assert stacked["observation"].shape[-1] == 3 * f == 18
+    for lag in range(3):
+        torch.testing.assert_close(frames[:, lag:, 2 - lag], obs[:, : obs.shape[1] - lag], rtol=0, atol=0)
+        torch.testing.assert_close(frames[:, :lag, 2 - lag], obs[:, :1].expand(-1, lag, -1), rtol=0, atol=0)
+    assert not torch.allclose(frames[:, 1:, 2], obs[:, :-1])  # the newest frame is not the previous step's
+    assert not torch.allclose(frames[:, :-1, 2], obs[:, 1:])  # nor the next step's: no future leak
+    torch.testing.assert_close(stacked["next", "observation"][:, :-1], stacked["observation"][:, 1:])
+
+
+def test_the_drive_signals_are_the_swash_and_rope_speed_against_their_limits():
+    td = _rollout(1)
+    w = WinchParams()
+    assert w.max_rope_speed == pytest.approx(40e-6 * 45 * 0.5 / (4e-6 * 200))  # 1.125 m/s, Table 2
+    state = td["next", "winch_state"]
+    torch.testing.assert_close(td["next", "observation"][..., 4], state[..., 0].clamp(-1, 1) / w.x_p_max)
+    torch.testing.assert_close(td["next", "observation"][..., 5], state[..., 2] / 1.125)
+    assert td["next", "observation"][..., 4].abs().max() == pytest.approx(1.0)  # the swash saturates here
+
+
+def test_the_actor_loop_equals_the_env_with_history_drive_and_noise():
+    seas, seeds, z, zdot = _records()
+    exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1, PAPER_NOISE["high"])
+    layout = ObservationLayout(drive=True, history=4)
+    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5)), 10.0, 2, layout=layout)
+    policy = agent.policy().double()
+    fast = run_actor(policy, exo, WinchParams(), 10, 10.0, dtype=torch.float64, drive=True, history=4)
+    module = TensorDictModule(policy, in_keys=["observation"], out_keys=["action"])
+    slow = run_policy(module, exo, WinchParams(), 10, 10.0, transform=history_transform(4), drive=True)
+    np.testing.assert_allclose(fast.states, slow.states, atol=1e-10)
+    np.testing.assert_allclose(fast.actions[:, :-1], slow.actions[:, :-1], atol=1e-10)
+
+
+def test_each_history_frame_gets_the_same_feature_map():
+    scale, layout = (0.01, 0.02, 0.5, 0.4), ObservationLayout(preview=2, drive=True, history=3)
+    stacked, single = ObservationScale(scale, layout, "error"), ObservationScale(scale, ObservationLayout(2, True), "error")
+    obs = torch.randn(5, layout.width)
+    expected = torch.cat([single(obs[:, j * 8:(j + 1) * 8]) for j in range(3)], dim=1)
+    torch.testing.assert_close(stacked(obs), expected)
+    torch.testing.assert_close(single(obs[:, :8])[:, 6:], obs[:, 6:8])  # the drive's fractions are not scaled
+
+
+def test_a_policy_with_history_is_refused_without_it(tmp_path):
+    agent = make_agent(AgentConfig(), 10.0, 2, layout=ObservationLayout(drive=True, history=3))
+    seas, seeds, z, zdot = _records(10.0)
+    exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1)
+    with pytest.raises(ValueError, match=r"the policy takes 18 inputs but this evaluation gives it 6 inputs = "
+                                         r"1 frame\(s\) of 6.*its policy.json \('observation'\)"):
+        run_actor(agent.policy(), exo, drive=True)
+    layout = ObservationLayout(drive=True, history=3)
+    export_policy(agent.policy(), tmp_path / "p", {"dt": 0.1, "n_substeps": 10, "u_max": 10.0,
+                                                   "observation": layout.to_dict()}, onnx=False)
+    policy, meta = load_policy(tmp_path / "p")
+    assert ObservationLayout.from_meta(meta) == layout
+    obs = torch.randn(7, 18)
+    expected = agent.actor(TensorDict({"observation": obs}, [7]))["action"]
+    torch.testing.assert_close(policy(obs), expected, rtol=1e-5, atol=1e-5)
+
+
+def test_a_history_below_one_is_refused_by_name():
+    with pytest.raises(ValueError, match="agent.history must be an integer >= 1, got 0"):
+        AgentConfig(history=0)
+    with pytest.raises(ValueError, match="observation history must be an integer >= 1, got 0"):
+        history_transform(0)
+    with pytest.raises(ValueError, match="env.observe_drive must be true or false, got 'yes'"):
+        EnvConfig(observe_drive="yes")
