@@ -83,6 +83,17 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
     assert row["compensation_pct"] > 96
 
 
+def test_a_policy_is_named_by_controller_name_else_by_its_shipped_name(tmp_path):
+    names = {}
+    for extra, name in ((["controller=ddpg_noise"], "shipped"), (["controller=policy", "controller.path=builtin:ddpg",
+                                                                  "controller.name=mine"], "named")):
+        proc, out = _run(tmp_path, *extra, "sea_state=moderate", "waves.duration=50", "traces=false",
+                         "oracle.enabled=false", name=name)
+        assert proc.returncode == 0, proc.stderr
+        names[name] = pd.read_csv(out / "metrics.csv")["controller"].iloc[0]
+    assert names == {"shipped": "ddpg_noise", "named": "mine"}
+
+
 def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_one(tmp_path):
     # the slight sea (3 cm RMS heave) with the low noise: SNR 16.5 dB, the noise matters most there.
     # 10000 s histories (docs/training.md): ddpg_noise 95.2 %, ddpg 75.1 %; on this 400 s one 94.4 and 68.3 %

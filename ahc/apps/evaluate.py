@@ -61,13 +61,13 @@ def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
     if values.get("kind") != "policy":
         law = build_controller(values, winch)
         return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
-    refuse_unknown(values, ("kind", "path"), "controller")
+    refuse_unknown(values, ("kind", "path", "name"), "controller")
     path = str(values.get("path"))
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
     preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
-    # a shipped policy by its name (ddpg, ddpg_allsea, ...), a trained one by its agent (ddpg, td3, sac)
-    name = path[len(BUILTIN):] if path.startswith(BUILTIN) else str(meta.get("agent", "policy"))
+    # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
+    name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN) else str(meta.get("agent", "policy")))
     return Runner(name, float(meta["dt"]), u_max,
                   lambda exo: run_actor(policy, exo, winch, steps, u_max, preview=preview, drive=layout.drive,
                                         history=layout.history))

@@ -2,3 +2,4 @@
 # the control step and with the sub-steps it was trained with.
 kind: policy
 path: ???
+name: null   # its name in metrics.csv and the reports (null: the agent, e.g. ddpg)
