@@ -79,7 +79,8 @@ def test_the_actor_loop_equals_the_env_with_history_drive_and_noise():
 
 def test_each_history_frame_gets_the_same_feature_map():
     scale, layout = (0.01, 0.02, 0.5, 0.4), ObservationLayout(preview=2, drive=True, history=3)
-    stacked, single = ObservationScale(scale, layout, "error"), ObservationScale(scale, ObservationLayout(2, True), "error")
+    stacked = ObservationScale(scale, layout, "error")
+    single = ObservationScale(scale, ObservationLayout(2, True), "error")
     obs = torch.randn(5, layout.width)
     expected = torch.cat([single(obs[:, j * 8:(j + 1) * 8]) for j in range(3)], dim=1)
     torch.testing.assert_close(stacked(obs), expected)

@@ -75,4 +75,5 @@ def test_the_suite_runs_every_controller_at_both_headings_into_one_table(tmp_pat
     assert f"| {worst['pd']:.3f} |" in report and "(figures/suite.png)" in report
     per_case = pd.read_csv(root / "report" / "table_compensation.csv").set_index("controller")
     at_135 = results[(results["heading_deg"] == 135.0) & (results["controller"] == "pd")]
-    assert per_case.loc["pd", "rough"].startswith(f"{at_135.set_index('sea_state').loc['rough', 'compensation_pct']:.2f} (1)")
+    rough_135 = at_135.set_index("sea_state").loc["rough", "compensation_pct"]
+    assert per_case.loc["pd", "rough"].startswith(f"{rough_135:.2f} (1)")

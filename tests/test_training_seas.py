@@ -39,7 +39,8 @@ def test_the_draws_have_the_configured_moments():
         values = np.asarray(values)
         se_mean, var = (hi - lo) / np.sqrt(12 * len(values)), (hi - lo) ** 2 / 12
         assert abs(values.mean() - (lo + hi) / 2) < 4 * se_mean
-        assert abs(values.var() - var) < 4 * var * np.sqrt(0.8 / len(values))  # var of U's sample variance: 0.8 var^2 / n
+        # the sample variance of a uniform draw has variance 0.8 var^2 / n
+        assert abs(values.var() - var) < 4 * var * np.sqrt(0.8 / len(values))
         assert lo <= values.min() and values.max() <= hi
 
     check([d.sea.hs for d in ranged], 2.0, 8.0)
@@ -58,7 +59,8 @@ def test_the_shipped_group_entries_build():
 
 
 @pytest.mark.parametrize("node, message", [
-    ({"seas": [{"hs": [8.0, 2.0], "tp": 9.0}]}, r"train_seas.seas\[0\].hs must be a number or \[lo, hi\] with lo <= hi"),
+    ({"seas": [{"hs": [8.0, 2.0], "tp": 9.0}]},
+     r"train_seas.seas\[0\].hs must be a number or \[lo, hi\] with lo <= hi"),
     ({"seas": [{"hs": -1.0, "tp": 9.0}]}, r"train_seas.seas\[0\].hs must be .* both > 0, got -1.0"),
     ({"seas": ["moderate", {"hs": 4.0, "tp": [0.0, 9.0]}]}, r"train_seas.seas\[1\].tp must be .* both > 0"),
     ({"seas": ["stormy"]}, r"train_seas.seas\[0\] = 'stormy' is not a sea_state entry; known: \['moderate', "),

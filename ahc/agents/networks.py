@@ -1,9 +1,10 @@
 """The paper's networks (section 4), composed from TorchRL modules.
 
 Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (and what `ObservationLayout` adds:
-preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) -> ``TanhModule`` to [-u_max, u_max]. Critic: the observation through
-a 64-unit branch and the action through a 32-unit branch, concatenated, then 512 units, then Q
-(the paper's text); ``critic: paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
+preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) ->
+``TanhModule`` to [-u_max, u_max]. Critic: the observation through a 64-unit branch and the action
+through a 32-unit branch, concatenated, then 512 units, then Q (the paper's text); ``critic:
+paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ class ObservationScale(nn.Module):
     of their limits) are not scaled. z and zdot differ by orders of magnitude between sea states and
     the compensated motion is millimetres: a network learns faster on features of order one."""
 
-    def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(), features: str = "paper"):
+    def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
+                 features: str = "paper"):
         super().__init__()
         scale = torch.as_tensor(scale, dtype=torch.float32)
         if scale.shape != (4,) or not bool(torch.isfinite(scale).all() and (scale > 0).all()):

@@ -49,8 +49,9 @@ class EnvConfig:
     agree to rounding (tested); reward: 'paper' (eq. 26), 'squared' (-(e / reward_scale)^2, e the
     compensated motion: its episode mean is the compensated mean square, what the heave compensation %
     measures) or 'relative' (-(e / sigma_z)^2 within sigma_z, linear beyond; sigma_z the RMS heave of
-    the env's episode history: the episode mean is -(1 - compensation)^2 in every sea); reward_scale [m]: the squared reward's scale; observe_drive: append the drive's
-    swash angle and rope speed against their limits to the observation (`ahc.envs.observation`).
+    the env's episode history: the episode mean is -(1 - compensation)^2 in every sea); reward_scale
+    [m]: the squared reward's scale; observe_drive: append the drive's swash angle and rope speed
+    against their limits to the observation (`ahc.envs.observation`).
     """
 
     dt: float = 0.1

@@ -235,7 +235,8 @@ def run_actor(
         if drive:
             obs[:, swash] = x[:, 0].clamp(-lim, lim) / lim
         if history > 1:
-            frames = obs[:, None].repeat(1, history, 1) if frames is None else torch.cat([frames[:, 1:], obs[:, None]], 1)
+            frames = (obs[:, None].repeat(1, history, 1) if frames is None
+                      else torch.cat([frames[:, 1:], obs[:, None]], 1))
             obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
         actions[i] = u

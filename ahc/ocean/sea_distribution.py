@@ -110,8 +110,8 @@ def build_training_seas(node, named: Mapping[str, SeaState], heading_deg: float)
                              f"train_seas.seas) with a positive sum, got {weights!r}")
         weights = tuple(float(w) for w in weights)
     slew = values.get("slew_deg")
-    return TrainingSeas("random", seas, weights, _range(values.get("heading_deg", heading_deg), "train_seas.heading_deg",
-                                                        positive=False),
+    heading = _range(values.get("heading_deg", heading_deg), "train_seas.heading_deg", positive=False)
+    return TrainingSeas("random", seas, weights, heading,
                         None if slew is None else _range(slew, "train_seas.slew_deg", positive=False))
 
 
