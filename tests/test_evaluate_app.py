@@ -83,26 +83,18 @@ def test_the_shipped_ddpg_policy_evaluates_out_of_the_box(tmp_path):
     assert row["compensation_pct"] > 96
 
 
-def test_a_policy_is_named_by_controller_name_else_by_its_shipped_name(tmp_path):
-    names = {}
-    for extra, name in ((["controller=ddpg_noise"], "shipped"), (["controller=policy", "controller.path=builtin:ddpg",
-                                                                  "controller.name=mine"], "named")):
-        proc, out = _run(tmp_path, *extra, "sea_state=moderate", "waves.duration=50", "traces=false",
-                         "oracle.enabled=false", name=name)
-        assert proc.returncode == 0, proc.stderr
-        names[name] = pd.read_csv(out / "metrics.csv")["controller"].iloc[0]
-    assert names == {"shipped": "ddpg_noise", "named": "mine"}
-
-
 def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_one(tmp_path):
     # the slight sea (3 cm RMS heave) with the low noise: SNR 16.5 dB, the noise matters most there.
     # 10000 s histories (docs/training.md): ddpg_noise 95.2 %, ddpg 75.1 %; on this 400 s one 94.4 and 68.3 %
+    # metrics.csv names a shipped policy by its name, or by controller.name when given
     pct = {}
-    for controller in ("ddpg", "ddpg_noise"):
-        proc, out = _run(tmp_path, f"controller={controller}", "scenario=noise_low", "sea_state=slight",
+    for controller, extra, name in (("ddpg", ["+controller.name=mine"], "mine"), ("ddpg_noise", [], "ddpg_noise")):
+        proc, out = _run(tmp_path, f"controller={controller}", *extra, "scenario=noise_low", "sea_state=slight",
                          "traces=false", name=controller)
         assert proc.returncode == 0, proc.stderr
-        pct[controller] = pd.read_csv(out / "metrics.csv").iloc[0]["compensation_pct"]
+        row = pd.read_csv(out / "metrics.csv").iloc[0]
+        assert row["controller"] == name
+        pct[controller] = row["compensation_pct"]
     assert pct["ddpg_noise"] > 90 and pct["ddpg"] < pct["ddpg_noise"] - 10
 
 

@@ -119,16 +119,20 @@ def suite_figure(table: pd.DataFrame, path: Path) -> Path:
     rows = table[table["controller"] != "oracle"]
     heads = sorted(rows["heading_deg"].unique(), reverse=True)
     seas = [s for s in SEAS if s in set(rows["sea_state"])] + sorted(set(rows["sea_state"]) - set(SEAS))
+    colour = {c: f"C{i % 10}" for i, c in enumerate(sorted(set(rows["controller"])))}  # one per controller
     fig, axes = plt.subplots(1, len(heads), figsize=(4.2 * len(heads), 3.4), squeeze=False, sharey=True)
     for ax, heading in zip(axes[0], heads):
         for controller, group in rows[rows["heading_deg"] == heading].groupby("controller"):
             f = group.set_index("sea_state")["fraction_of_oracle"].reindex(seas)
-            ax.plot(np.arange(len(seas)), f.to_numpy(), marker="o", lw=1.2, label=controller)
+            ax.plot(np.arange(len(seas)), f.to_numpy(), marker="o", lw=1.2, color=colour[controller],
+                    label=controller)
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_xticks(np.arange(len(seas)), seas, fontsize=8)
         ax.set_title(f"heading {heading:g} deg")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("fraction of the bound")
-    axes[0][-1].legend(fontsize=7)
+    handles = {h.get_label(): h for ax in axes[0] for h in ax.get_lines() if not h.get_label().startswith("_")}
+    fig.subplots_adjust(right=0.84)
+    fig.legend(handles.values(), handles.keys(), fontsize=7, loc="center left", bbox_to_anchor=(0.85, 0.5))
     fig.suptitle("compensation / optimal bound on the same histories", y=1.04)
     return _save(fig, path)
