@@ -11,7 +11,7 @@ defaults:
 
 seeds: [5000]       # never a training seed (ahc-train draws its pool, validation 1000 and final 2000 elsewhere)
 traces:
-  enabled: false    # 16 jobs x 4 seas x 10000 s; traces=true to keep them
+  enabled: false    # 12 jobs x 4 seas x 10000 s; traces.enabled=true to keep them
 skip_existing: true # re-running the command with hydra.sweep.dir=<dir> completes a killed suite
 
 hydra:
