@@ -65,7 +65,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     spectra = (None if noise is None else noise.spectrum, None if dist is None else dist.spectrum)
 
     def held_out(node, key):
-        """Every sea state at every heading of node.headings (null: the ship's), sea states outer."""
+        """Every sea state at every heading of node.headings (null: the ship's), headings outer."""
         seeds = build_seeds(node.seeds, f"{key}.seeds")
         headings = build_headings(node.get("headings"), f"{key}.headings", ship_heading)
         parts = [synthetic_heave({name: dataclasses.replace(m, heading_deg=h) for name, m in models.items()},
