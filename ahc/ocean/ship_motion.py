@@ -124,13 +124,7 @@ class WinchHeaveModel:
         """
         comps = self.components(batch, duration, component_dt or dt, generator, device)
         n_samples = int(round(duration / dt)) + 1
-        c = comps.complex_amplitude() * self.transfer(comps)
-        # z and zdot in one synthesis call: the rate is the same sum with i omega_n c_n.
-        z, zdot = sum_of_cosines(
-            torch.cat([c, 1j * comps.omega * c]), comps.index, comps.jitter.repeat(2, 1),
-            comps.d_omega, dt, n_samples,
-        ).split(batch)
-        return HeaveHistory(z.to(dtype), zdot.to(dtype), dt)
+        return _heave_history(comps, comps.complex_amplitude() * self.transfer(comps), dt, n_samples, dtype)
 
     def spectral_rms(self, omega_min: float | None = None, omega_max: float | None = None) -> float:
         """sqrt(int |H_net|^2 S d omega) over the model's band (or the given one) [m]."""
@@ -165,8 +159,14 @@ def sample_mixed(
     transfer = torch.as_tensor(np.stack([
         net_heave_transfer(m.rao, omega[b], m.heading_deg, m.crane) for b, m in enumerate(models)]))
     c = amplitude * torch.exp(1j * comps.phase) * transfer
+    return _heave_history(comps, c, dt, int(round(duration / dt)) + 1, dtype)
+
+
+def _heave_history(comps: WaveComponents, c: torch.Tensor, dt: float, n_samples: int,
+                   dtype: torch.dtype) -> HeaveHistory:
+    """z and zdot from the (B, N) complex winch-heave coefficients c of ``comps`` in one synthesis call:
+    the rate is the same sum with i omega_n c_n."""
     z, zdot = sum_of_cosines(
-        torch.cat([c, 1j * comps.omega * c]), comps.index, comps.jitter.repeat(2, 1), comps.d_omega, dt,
-        int(round(duration / dt)) + 1,
-    ).split(len(models))
+        torch.cat([c, 1j * comps.omega * c]), comps.index, comps.jitter.repeat(2, 1), comps.d_omega, dt, n_samples,
+    ).split(len(c))
     return HeaveHistory(z.to(dtype), zdot.to(dtype), dt)

@@ -41,7 +41,6 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
     md = [f"# ahc report: `{root}`", "", f"{len(results)} rows from {results['run'].nunique()} runs "
           "(`results.csv`, `results.parquet`). Heave compensation %: mean +- std over seeds (n).", ""]
     psd = _psd_tables(root)
-    per_case = results
     heads = headings(results)
     if len(heads) > 1:  # the rope-limit suite: every heading in one table; the per-case tables at the paper's
         table = suite_table(results)
@@ -52,10 +51,9 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
                "`worst fraction`: the controller's lowest fraction of the bound (`table_suite.csv`).", "",
                _markdown(format_suite(table)), "", f"![suite](figures/{fig.name})", ""]
         paper = 135.0 if 135.0 in heads else heads[0]
-        per_case = results[results["heading_deg"].isna() | (results["heading_deg"] == paper)]
+        results = results[results["heading_deg"].isna() | (results["heading_deg"] == paper)]
         psd = None if psd is None or "heading_deg" not in psd else psd[psd["heading_deg"] == paper]
         md += [f"The tables below are at the heading {paper:g} deg.", ""]
-    results = per_case
     for scenario in [s for s in ("compensation", "offset_tracking", "disturbance_rejection", "noise_low",
                                  "noise_high") if s in set(results["scenario"])]:
         stats = table3(results, scenario)

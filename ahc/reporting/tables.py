@@ -35,18 +35,29 @@ def gather(root: str | Path) -> pd.DataFrame:
     return pd.concat(tables, ignore_index=True)
 
 
+def _case_rows(results: pd.DataFrame, scenario: str) -> pd.DataFrame:
+    """The rows of ``scenario``: from the evaluation runs when there are any (a training run's own final
+    evaluation uses other histories)."""
+    rows = results[results["scenario"] == scenario]
+    return rows[rows["source"] == "evaluation"] if (rows["source"] == "evaluation").any() else rows
+
+
+def _bound(rows: pd.DataFrame, keys: list[str], stats: list[str]) -> pd.DataFrame:
+    """``stats`` of the optimal bound per ``keys``, one value per (keys, seed): the runs of one history
+    share it."""
+    bound = rows.dropna(subset=["oracle_pct"]).groupby([*keys, "seed"])["oracle_pct"].mean()
+    return bound.groupby(keys).agg(stats)
+
+
 def table3(results: pd.DataFrame, scenario: str = "compensation") -> pd.DataFrame:
     """Compensation % per controller (rows) and sea state (columns) in ``scenario``: mean, std over
     seeds and runs, and n; from the evaluation runs when there are any (a training run's own final
     evaluation uses other histories). With ``oracle_pct`` in the runs, a row ``oracle``: the optimal
     bound on the same histories (one value per sea state and seed)."""
-    rows = results[results["scenario"] == scenario]
-    if (rows["source"] == "evaluation").any():
-        rows = rows[rows["source"] == "evaluation"]
+    rows = _case_rows(results, scenario)
     stats = rows.groupby(["controller", "sea_state"])["compensation_pct"].agg(["mean", "std", "count"])
     if "oracle_pct" in rows and rows["oracle_pct"].notna().any():
-        bound = rows.dropna(subset=["oracle_pct"]).groupby(["sea_state", "seed"])["oracle_pct"].mean()
-        bound = bound.groupby("sea_state").agg(["mean", "std", "count"])
+        bound = _bound(rows, ["sea_state"], ["mean", "std", "count"])
         bound.index = pd.MultiIndex.from_product([["oracle"], bound.index], names=["controller", "sea_state"])
         stats = pd.concat([stats, bound])
     out = stats.unstack("sea_state")
@@ -81,17 +92,14 @@ def suite_table(results: pd.DataFrame, scenario: str = "compensation") -> pd.Dat
     """Per controller, heading [deg] and sea state (the evaluation rows of ``scenario`` that record a
     heading): mean compensation %, mean fraction_of_oracle, runs n; rows ``oracle``: the bound's mean
     (fraction 1). Long format, sorted by heading (high to low), sea state, controller."""
-    rows = results[(results["scenario"] == scenario) & results.get("heading_deg", pd.Series(dtype=float)).notna()]
-    if (rows["source"] == "evaluation").any():
-        rows = rows[rows["source"] == "evaluation"]
+    rows = _case_rows(results[results["heading_deg"].notna()], scenario)
     keys = ["controller", "heading_deg", "sea_state"]
     agg = {"compensation_pct": ("compensation_pct", "mean"), "n": ("compensation_pct", "count")}
     if "fraction_of_oracle" in rows:
         agg["fraction_of_oracle"] = ("fraction_of_oracle", "mean")
     table = rows.groupby(keys).agg(**agg).reset_index()
     if "oracle_pct" in rows and rows["oracle_pct"].notna().any():
-        bound = rows.dropna(subset=["oracle_pct"]).groupby(["heading_deg", "sea_state", "seed"])["oracle_pct"].mean()
-        bound = bound.groupby(["heading_deg", "sea_state"]).agg(["mean", "count"]).reset_index()
+        bound = _bound(rows, ["heading_deg", "sea_state"], ["mean", "count"]).reset_index()
         bound = bound.rename(columns={"mean": "compensation_pct", "count": "n"})
         bound.insert(0, "controller", "oracle")
         bound["fraction_of_oracle"] = 1.0
