@@ -112,9 +112,13 @@ def build_disturbance(node: Mapping, dt: float) -> BandLimitedSignal | None:
     return _build_signal(node, dt, "disturbance", channels=1)
 
 
+#: Keys of every ``controller`` that are not the law's tuning: how the evaluation runs it (`build_runner`).
+RUNNER_KEYS = ("latency_compensation",)
+
+
 def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
     """The law of the ``controller`` group: ``kind`` (one of `CONTROLLERS`) and its tuning keys."""
-    values = to_dict(node)
+    values = {k: v for k, v in to_dict(node).items() if k not in RUNNER_KEYS}
     kind = values.pop("kind", None)
     if kind not in CONTROLLERS:
         raise ValueError(f"controller.kind must be one of {list(CONTROLLERS)}, got {kind!r}")
@@ -124,7 +128,7 @@ def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
 
 def build_mpc(node: Mapping, winch: WinchParams) -> ModelPredictiveController:
     """The MPC of ``controller=mpc``: `MPCConfig`'s keys, ``predictor`` a mapping of `ARConfig`'s."""
-    values = to_dict(node)
+    values = {k: v for k, v in to_dict(node).items() if k not in RUNNER_KEYS}
     values.pop("kind", None)
     predictor = build(ARConfig, values.pop("predictor", None) or {}, "controller.predictor")
     return ModelPredictiveController(build(MPCConfig, {**values, "predictor": predictor}, "controller"), winch)

@@ -6,7 +6,10 @@ defaults:
   - sea_state: paper
   - ship: kcs
   - waves: paper
-  - winch: paper
+  - winch: paper      # the design model: the classical laws, the MPC and training use it
+  - plant: nominal    # the winch the closed loop simulates (nominal: the design model; docs/robustness.md)
+  - sensor: ideal     # the heave the controller is told: latency_s, scale
+  - actuator: ideal   # the drive: latency_s from a command to the swash
   - controller: pd
   - noise: none
   - disturbance: none

@@ -114,6 +114,9 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("controller=policy controller.path=builtin:nope",
          "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
+        ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
+        ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
+                                                     "sub-step 0.01 s"),
     ],
 )
 def test_bad_input_is_refused_with_the_key_named_and_no_metrics_written(tmp_path, override, message):

@@ -77,3 +77,41 @@ def test_the_suite_runs_every_controller_at_both_headings_into_one_table(tmp_pat
     at_135 = results[(results["heading_deg"] == 135.0) & (results["controller"] == "pd")]
     rough_135 = at_135.set_index("sea_state").loc["rough", "compensation_pct"]
     assert per_case.loc["pd", "rough"].startswith(f"{rough_135:.2f} (1)")
+
+
+def test_the_robustness_study_puts_every_perturbation_in_one_table(tmp_path, capsys):
+    """`ahc-evaluate --config-name robustness` (cut to two controllers, three points, one sea, 300 s) and its
+    report: each point on its axis, the nominal point on every axis, the plant and delays in metrics.csv."""
+    root = tmp_path / "robustness"
+    proc = run_app("evaluate", "--config-name", "robustness", "controller=pd,feedforward",
+                   "perturbation=nominal,payload_5t,sensor_100ms", "waves.duration=300", "threads=1",
+                   "sea_state=rough", f"hydra.sweep.dir={root}")
+    assert proc.returncode == 0, proc.stderr
+    results = pd.concat([pd.read_csv(p) for p in sorted(root.glob("*/metrics.csv"))]).set_index(
+        ["controller", "perturbation"])
+    assert len(results) == 6 and set(results["seed"]) == {6000}
+    assert results.loc[("pd", "payload_5t"), "payload_kg"] == 5000.0
+    assert results.loc[("pd", "payload_5t"), "plant"] == "payload_5t"
+    assert results.loc[("pd", "sensor_100ms"), "sensor_latency_s"] == 0.1
+    assert results.loc[("pd", "nominal"), "payload_kg"] == 1000.0
+    for controller in ("pd", "feedforward"):  # 0.1 s of latency, uncompensated, costs both laws
+        pct = results.loc[controller, "compensation_pct"]
+        assert pct["sensor_100ms"] < pct["nominal"] - 0.5
+    report_app.main([str(root)])
+    capsys.readouterr()
+    table = pd.read_csv(root / "report" / "table_robustness.csv")
+    on = table.set_index(["controller", "perturbation", "axis"])
+    assert on.loc[("pd", "payload_5t", "payload_kg"), "value"] == 5000.0
+    assert on.loc[("pd", "sensor_100ms", "sensor_latency_s"), "value"] == 0.1
+    for axis, nominal_value in (("payload_kg", 1000.0), ("sensor_latency_s", 0.0)):  # the reference point
+        assert on.loc[("feedforward", "nominal", axis), "value"] == nominal_value
+    for key, row in results.iterrows():
+        got = table[(table["controller"] == key[0]) & (table["perturbation"] == key[1])]
+        assert got["compensation_pct"].iloc[0] == pytest.approx(row["compensation_pct"])
+        assert got["fraction_of_oracle"].iloc[0] == pytest.approx(row["compensation_pct"] / row["oracle_pct"])
+    report = (root / "report" / "report.md").read_text()
+    worst = (results["compensation_pct"] / results["oracle_pct"]).groupby(level="controller").min()
+    assert f"| worst fraction | {worst['feedforward']:.3f} | {worst['pd']:.3f} |" in report
+    assert "(figures/robustness.png)" in report and (root / "report" / "figures" / "robustness.png").is_file()
+    per_case = pd.read_csv(root / "report" / "table_compensation.csv").set_index("controller")
+    assert per_case.loc["pd", "rough"].startswith(f"{results.loc[('pd', 'nominal'), 'compensation_pct']:.2f} (1)")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import hydra
@@ -23,7 +23,7 @@ from hydra.utils import to_absolute_path
 from omegaconf import DictConfig
 
 from ahc.config import (
-    build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
+    build, build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
     build_scenario, build_sea_states, build_seeds, build_traces, build_winch, refuse_unknown, to_dict,
 )
 from ahc.agents.export import BUILTIN, load_policy
@@ -32,8 +32,12 @@ from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
     run_mpc, scored, signals, synthetic_heave, trace_dict, with_oracle,
 )
-from ahc.winch import WinchParams
 from ahc.evaluation.traces import write_traces
+from ahc.plant import ActuatorConfig, PlantConfig, build_plant, delay_substeps
+from ahc.prediction.autoregressive import ARConfig
+from ahc.prediction.latency import LATENCY_COMPENSATION, compensate_latency
+from ahc.sensor import SensorConfig, sensed_heave
+from ahc.winch import WinchParams
 from ahc.ocean.recorded import load_heave_file
 from ahc.runinfo import atomic_write_csv, completed_run, write_run_record
 from ahc.tracking import build_logger_config, log_once, require, table_scalars
@@ -51,33 +55,73 @@ class Runner:
     run: Callable[[Exogenous], Rollout]
 
 
-def build_runner(node, winch: WinchParams, n_substeps: int) -> Runner:
+def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams | None = None,
+                 sensor: SensorConfig = SensorConfig(), actuator: ActuatorConfig = ActuatorConfig()) -> Runner:
     """A classical law (`build_controller`), the MPC (``kind: mpc``) or, with ``kind: policy``, a trained
-    policy from ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at."""
+    policy from ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at.
+
+    The laws and the MPC are designed on ``winch``; every controller runs on ``plant`` (default: winch),
+    seeing the heave through ``sensor``, its commands delayed by ``actuator``. ``controller.latency_compensation``
+    (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first."""
     values = to_dict(node)
-    if values.get("kind") == "mpc":
+    plant = plant or winch
+    compensation = values.pop("latency_compensation", "none")
+    if compensation not in LATENCY_COMPENSATION:
+        raise ValueError(f"controller.latency_compensation must be one of {LATENCY_COMPENSATION}, "
+                         f"got {compensation!r}")
+    kind = values.get("kind")
+    if kind == "mpc":
         mpc = build_mpc(values, winch)
-        return Runner(mpc.name, mpc.dt, mpc.u_max, lambda exo: run_mpc(mpc, exo, winch, n_substeps))
-    if values.get("kind") != "policy":
+        name, dt, u_max, steps, predictor = mpc.name, mpc.dt, mpc.u_max, n_substeps, mpc.cfg.predictor
+        run = lambda exo, delay: run_mpc(mpc, exo, plant, steps, actuator_delay=delay)  # noqa: E731
+    elif kind != "policy":
         law = build_controller(values, winch)
-        return Runner(law.name, law.dt, law.u_max, lambda exo: run_law(law, exo, winch, n_substeps))
-    refuse_unknown(values, ("kind", "path", "name"), "controller")
-    path = str(values.get("path"))
-    policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
-    steps, u_max = int(meta["n_substeps"]), float(meta["u_max"])
-    preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
-    # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
-    name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN) else str(meta.get("agent", "policy")))
-    return Runner(name, float(meta["dt"]), u_max,
-                  lambda exo: run_actor(policy, exo, winch, steps, u_max, preview=preview, drive=layout.drive,
-                                        history=layout.history))
+        name, dt, u_max, steps, predictor = law.name, law.dt, law.u_max, n_substeps, ARConfig()
+        run = lambda exo, delay: run_law(law, exo, plant, steps, actuator_delay=delay)  # noqa: E731
+    else:
+        refuse_unknown(values, ("kind", "path", "name"), "controller")
+        path = str(values.get("path"))
+        policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
+        steps, u_max, dt, predictor = int(meta["n_substeps"]), float(meta["u_max"]), float(meta["dt"]), ARConfig()
+        preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
+        # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
+        name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN)
+                                      else str(meta.get("agent", "policy")))
+        run = lambda exo, delay: run_actor(  # noqa: E731
+            policy, exo, plant, steps, u_max, preview=preview, drive=layout.drive, history=layout.history,
+            design=winch, actuator_delay=delay)
+    h = dt / steps
+    delay_substeps(sensor.latency_s, h, "sensor.latency_s")
+    delay = delay_substeps(actuator.latency_s, h, "actuator.latency_s")
+
+    def closed_loop(exo: Exogenous) -> Rollout:
+        if compensation == "predict" and sensor.latency_s > 0:
+            exo = replace(exo, sensed_z=compensate_latency(exo.seen_z, sensor.latency_s, exo.dt, predictor),
+                          sensed_zdot=compensate_latency(exo.seen_zdot, sensor.latency_s, exo.dt, predictor))
+        return run(exo, delay)
+
+    return Runner(name, dt, u_max, closed_loop)
+
+
+def plant_columns(plant: PlantConfig, params: WinchParams, sensor: SensorConfig,
+                  actuator: ActuatorConfig) -> dict:
+    """metrics.csv's record of the simulated plant and the delays (SI units)."""
+    return {
+        "plant": plant.name, "payload_kg": params.m, "K_oil_pa": params.K_oil, "T_w_s": params.T_w,
+        "leakage_m3_s_pa": params.k_1p + params.k_1m, "sensor_latency_s": sensor.latency_s,
+        "sensor_scale": sensor.scale, "actuator_latency_s": actuator.latency_s,
+    }
 
 
 def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     """Run the configured evaluation; returns {metrics, psd, traces, time_s, elapsed_s}."""
     torch.set_num_threads(int(cfg.threads))
     winch = build_winch(cfg.winch)
-    controller = build_runner(cfg.controller, winch, int(cfg.n_substeps))
+    plant_cfg = build_plant(cfg.get("plant"))
+    plant = plant_cfg.params(winch)
+    sensor = build(SensorConfig, cfg.get("sensor", {}), "sensor")
+    actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
+    controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator)
     scenario = build_scenario(cfg.scenario)
     dt = controller.dt
     noise, dist = build_noise(cfg.noise, dt), build_disturbance(cfg.disturbance, dt)
@@ -93,6 +137,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, dt)
         seas, runs, headings = (str(cfg.heave.name),) * len(seeds), tuple(seeds), None
         z, zdot = z.repeat(len(seeds), 0), zdot.repeat(len(seeds), 0)
+        resynthesize = None
     else:
         waves = to_dict(cfg.waves)
         record_dt = float(waves["dt"])
@@ -100,6 +145,9 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
         headings = [next(iter(models.values())).heading_deg] * len(seas)
+
+        def resynthesize(delay: float) -> tuple[np.ndarray, np.ndarray]:
+            return synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt, delay=delay)[2:]
     settle_s = cfg.settle_s
     n_record = (z.shape[1] - 1) // check_stride(record_dt, dt) + 1
     scored(settle_s, record_dt, n_record)  # before the runs
@@ -110,12 +158,18 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         None if noise is None else noise.spectrum, None if dist is None else dist.spectrum, scenario.reference,
         headings,
     )
+    sensed_z, sensed_zdot = sensed_heave(sensor, z, zdot, dt, resynthesize)
+    exo = replace(exo, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
     sig = signals(exo, controller.run(exo))
-    table = metrics_table(exo, sig, controller.name, scenario, winch, controller.u_max, settle_s)
-    table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), winch)
+    table = metrics_table(exo, sig, controller.name, scenario, plant, controller.u_max, settle_s)
+    table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), plant)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
+    if "perturbation" in choices:  # a point of the robustness grid (conf/robustness.yaml)
+        table.insert(6, "perturbation", choices["perturbation"])
+    for column, value in plant_columns(plant_cfg, plant, sensor, actuator).items():
+        table[column] = value
     return {
         "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario, settle_s),
         "traces": {label: {k: v[kept] for k, v in run.items()} for label, run in trace_dict(exo, sig).items()},

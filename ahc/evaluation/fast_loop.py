@@ -19,7 +19,7 @@ from ahc.winch import WinchParams, WinchStepper
 
 @numba.njit(cache=True)
 def _run(A, B, C, D, F, b0, u0, cs, ds, g, phi, u_max,
-         a, b, Mx, w, e, g_acc, lim, n_sub,
+         a, b, Mx, w, e, g_acc, lim, n_sub, u_delay,
          x0, s0, z, zdot_obs, noise, dist, ref):  # pragma: no cover - compiled
     nb, nk = z.shape
     ns, nm = A.shape[0], D.shape[0]
@@ -62,8 +62,12 @@ def _run(A, B, C, D, F, b0, u0, cs, ds, g, phi, u_max,
                 sn[r] = acc
             s[:] = sn
             force = g_acc + dist[i, k]
-            for _ in range(n_sub):
-                p = min(lim, max(-lim, a * x[0] + b * u))
+            for j in range(n_sub):
+                ua = u
+                if u_delay > 0:  # the command the swash follows: issued u_delay sub-steps ago, 0 before the first
+                    m = k * n_sub + j - u_delay
+                    ua = actions[i, m // n_sub] if m >= 0 else 0.0
+                p = min(lim, max(-lim, a * x[0] + b * ua))
                 for r in range(1, 4):
                     acc = w[r] * p + e[r] * force
                     for m in range(4):
@@ -92,13 +96,15 @@ def run_linear_law(
     noise: np.ndarray | None = None,
     disturbance: np.ndarray | None = None,
     reference: np.ndarray | None = None,
+    actuator_delay: int = 0,
 ) -> LoopResult:
     """Simulate B winches under ``law`` over K steps of law.dt.
 
-    z (B, K) true winch heave [m] at t_k; zdot_obs (B, K) the heave rate the controller sees [m/s];
+    z (B, K) the winch heave the controller sees [m] at t_k; zdot_obs (B, K) the heave rate it sees [m/s];
     n_substeps: plant sub-steps per control step; x0 (B, 4) initial winch states (default: zero);
     noise (B, K, 2) on the measured z_w [m], zdot_w [m/s]; disturbance (B, K) acceleration [m/s^2]
-    held over each step; reference (B, K, 2) [r, rdot] [m, m/s]. The law's state starts at zero.
+    held over each step; reference (B, K, 2) [r, rdot] [m, m/s]; actuator_delay: sub-steps from a
+    command to the swash (`ahc.plant.actuator`). The law's state starts at zero.
     """
     z = np.ascontiguousarray(z, dtype=np.float64)
     if z.ndim != 2:
@@ -125,6 +131,6 @@ def run_linear_law(
         law.A, law.B, law.C, law.D, law.F, law.b0, float(law.u0), law.switch_state, law.switch_meas,
         float(law.switch_gain), float(law.switch_width), float(law.u_max),
         plant["a"], plant["b"], plant["M"], plant["w"], plant["e"], plant["gravity_accel"],
-        plant["x_p_max"], int(n_substeps), x0, s0, z, zdot_obs, noise, dist, ref,
+        plant["x_p_max"], int(n_substeps), int(actuator_delay), x0, s0, z, zdot_obs, noise, dist, ref,
     )
     return LoopResult(states, actions)

@@ -54,7 +54,8 @@ class Exogenous:
     z, zdot: true winch heave [m], rate [m/s]; noise (B, K, 2) on measured z_w [m], zdot_w [m/s];
     disturbance (B, K) [m/s^2]; reference (B, K, 2) [r (m), rdot (m/s)]; None where absent.
     stride: samples per record step (metrics grid dt * stride); headings: each run's wave heading [deg]
-    (None: not known, e.g. a recorded history).
+    (None: not known, e.g. a recorded history). sensed_z, sensed_zdot (B, K): the heave [m] and rate
+    [m/s] the motion sensor tells the controller at t_k (`ahc.sensor`: late, scaled); None: z, zdot.
     """
 
     sea_states: tuple[str, ...]
@@ -67,11 +68,23 @@ class Exogenous:
     disturbance: np.ndarray | None = None
     reference: np.ndarray | None = None
     headings: tuple[float, ...] | None = None
+    sensed_z: np.ndarray | None = None
+    sensed_zdot: np.ndarray | None = None
+
+    @property
+    def seen_z(self) -> np.ndarray:
+        """The heave [m] (B, K) the sensor reports at t_k, before noise."""
+        return self.z if self.sensed_z is None else self.sensed_z
+
+    @property
+    def seen_zdot(self) -> np.ndarray:
+        """The heave rate [m/s] (B, K) the sensor reports at t_k, before noise."""
+        return self.zdot if self.sensed_zdot is None else self.sensed_zdot
 
     @property
     def measured_z(self) -> np.ndarray:
-        """The heave a motion sensor reports at t_k: z + its noise [m] (B, K)."""
-        return self.z if self.noise is None else self.z + self.noise[..., 0]
+        """The heave a motion sensor reports at t_k: what it sees + its noise [m] (B, K)."""
+        return self.seen_z if self.noise is None else self.seen_z + self.noise[..., 0]
 
     @property
     def labels(self) -> list[str]:
@@ -95,18 +108,21 @@ def check_stride(record_dt: float, dt: float) -> int:
 
 
 def synthetic_heave(
-    models: Mapping[str, WinchHeaveModel], seeds: Sequence[int], duration: float, record_dt: float, dt: float
+    models: Mapping[str, WinchHeaveModel], seeds: Sequence[int], duration: float, record_dt: float, dt: float,
+    delay: float = 0.0,
 ) -> tuple[tuple[str, ...], tuple[int, ...], np.ndarray, np.ndarray]:
     """(sea_states, seeds, z, zdot) for every (sea state, seed), sea states outer, (B, K) at dt [s]:
     the components of records at record_dt sampled at dt. Each realisation has its own seed, so
-    adding a sea state or a seed does not change the others."""
+    adding a sea state or a seed does not change the others. delay [s]: the same seas seen that late,
+    z(t_k - delay) (exact)."""
     check_stride(record_dt, dt)
     if not seeds:
         raise ValueError("seeds is empty: give at least one seed")
     seas, runs, z, zdot = [], [], [], []
     for i, (name, model) in enumerate(models.items()):
         for seed in seeds:
-            h = model.sample(1, duration, dt, [_seed(seed, i, 0)], dtype=torch.float64, component_dt=record_dt)
+            h = model.sample(1, duration, dt, [_seed(seed, i, 0)], dtype=torch.float64, component_dt=record_dt,
+                             delay=delay)
             seas.append(name)
             runs.append(int(seed))
             z.append(h.z[0].numpy())
@@ -167,13 +183,15 @@ class Rollout:
     actions: np.ndarray
 
 
-def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1) -> Rollout:
-    """The closed loop from rest (zero winch state) in the compiled kernel."""
+def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1,
+            actuator_delay: int = 0) -> Rollout:
+    """The closed loop from rest (zero winch state) in the compiled kernel, on the plant ``winch``, the
+    law seeing the sensed heave; actuator_delay: sub-steps from a command to the swash."""
     if not math.isclose(law.dt, exo.dt, rel_tol=1e-9):
         raise ValueError(f"controller {law.name} runs at dt = {law.dt} s but the signals are at {exo.dt} s")
     r = run_linear_law(
-        law, exo.z, exo.zdot, winch, n_substeps, noise=exo.noise, disturbance=exo.disturbance,
-        reference=exo.reference,
+        law, exo.seen_z, exo.seen_zdot, winch, n_substeps, noise=exo.noise, disturbance=exo.disturbance,
+        reference=exo.reference, actuator_delay=actuator_delay,
     )
     return Rollout(r.states, r.actions)
 
@@ -182,14 +200,17 @@ def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), 
 def run_actor(
     actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
     u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
-    drive: bool = False, history: int = 1,
+    drive: bool = False, history: int = 1, design: WinchParams | None = None, actuator_delay: int = 0,
 ) -> Rollout:
     """The closed loop of a plain module observation (B, n_obs) -> u_p (B, 1) (a trained actor) at
     exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
-    with noise, u clipped to u_max, n_substeps winch sub-steps, then the heave preview of `preview`,
-    predicted from the measured heave z_winch + noise, then with ``drive`` the drive's signals, and
-    ``history`` frames stacked as `ahc.envs.observation` lays out) without its per-step TensorDict
-    overhead. An actor whose input width (``n_inputs``) differs from that layout is refused."""
+    with noise and the sensed heave, u clipped to u_max, n_substeps winch sub-steps, then the heave
+    preview of `preview`, predicted from the measured heave z_winch + noise, then with ``drive`` the
+    drive's signals, and ``history`` frames stacked as `ahc.envs.observation` lays out) without its
+    per-step TensorDict overhead. An actor whose input width (``n_inputs``) differs from that layout is
+    refused. winch: the plant simulated; design (default: the plant): the model whose x_p_max and rope
+    speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash."""
+    from ahc.plant import CommandQueue
     from ahc.winch import WinchStepper
 
     steps = preview.steps if preview is not None else 0
@@ -204,7 +225,7 @@ def run_actor(
     def col(x, default=0.0):
         return torch.full((k, b), default, dtype=dtype) if x is None else torch.as_tensor(x, dtype=dtype).T.contiguous()
 
-    z, zdot = col(exo.z), col(exo.zdot)
+    z, zdot = col(exo.seen_z), col(exo.seen_zdot)
     nz = col(None) if exo.noise is None else col(exo.noise[..., 0])
     nzd = col(None) if exo.noise is None else col(exo.noise[..., 1])
     r = col(None) if exo.reference is None else col(exo.reference[..., 0])
@@ -220,7 +241,7 @@ def run_actor(
         select = torch.cat([select, torch.zeros(4, steps, dtype=dtype)], dim=1)
     if drive:  # zdot_w / v_max from the state; sat(x_p) / x_p_max below
         rope = torch.zeros(4, 2, dtype=dtype)
-        rope[2, 1] = 1.0 / winch.max_rope_speed
+        rope[2, 1] = 1.0 / (design or winch).max_rope_speed
         offset = torch.cat([offset, torch.zeros(k, b, 2, dtype=dtype)], dim=-1)
         select = torch.cat([select, rope], dim=1)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
@@ -228,7 +249,8 @@ def run_actor(
     states = torch.empty(k, b, 4, dtype=dtype)
     actions = torch.empty(k, b, dtype=dtype)
     frames = None  # (b, history, frame): the last frames, oldest first
-    lim, swash = winch.x_p_max, layout.frame - 2
+    lim, swash = (design or winch).x_p_max, layout.frame - 2
+    sent = CommandQueue(actuator_delay, n_substeps)
     for i in range(k):
         states[i] = x
         obs = torch.addmm(offset[i], x, select)
@@ -240,16 +262,18 @@ def run_actor(
             obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
         actions[i] = u
-        x = stepper.step(x, u, None if d is None else d[i])
+        x = stepper.step(x, sent(u), None if d is None else d[i])
     return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
 
 
 def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams = WinchParams(),
-            n_substeps: int = 10) -> Rollout:
-    """The closed loop of `ModelPredictiveController` at exo.dt, from rest: at t_k it measures the winch
-    state and gets the heave preview of its config (`ahc.prediction.preview`, from the measured heave
-    z_winch + noise for ``predicted`` and ``none``) and the commanded reference over the horizon; the
-    disturbance acts on the plant only."""
+            n_substeps: int = 10, actuator_delay: int = 0) -> Rollout:
+    """The closed loop of `ModelPredictiveController` at exo.dt on the plant ``winch``, from rest: at t_k
+    it measures the winch state and gets the heave preview of its config (`ahc.prediction.preview`, from
+    the measured heave z_winch + noise for ``predicted`` and ``none``; ``perfect`` is the true future)
+    and the commanded reference over the horizon; the disturbance acts on the plant only;
+    actuator_delay: sub-steps from a command to the swash."""
+    from ahc.plant import CommandQueue
     from ahc.prediction.preview import heave_preview
     from ahc.winch import WinchStepper
 
@@ -263,12 +287,13 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
     stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=torch.float64, check_finite=False)
     d = None if exo.disturbance is None else torch.as_tensor(exo.disturbance, dtype=torch.float64)
     mpc.reset(b)
+    sent = CommandQueue(actuator_delay, n_substeps)
     x = torch.zeros(b, 4, dtype=torch.float64)
     states, actions = np.empty((b, k, 4)), np.empty((b, k))
     for i in range(k):
         states[:, i] = x.numpy()
         actions[:, i] = mpc.act(states[:, i], target[:, i])
-        x = stepper.step(x, torch.from_numpy(actions[:, i]), None if d is None else d[:, i])
+        x = stepper.step(x, sent(torch.from_numpy(actions[:, i])), None if d is None else d[:, i])
     return Rollout(states, actions)
 
 
@@ -288,6 +313,9 @@ def run_policy(
 
     from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave, RecordedSignal
 
+    if exo.sensed_z is not None or exo.sensed_zdot is not None:
+        raise ValueError("run_policy runs the env, which observes the heave itself: a sensor delay or scale "
+                         "needs run_actor or run_law")
     b, k = exo.z.shape
     cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero",
                     observe_drive=drive)

@@ -116,15 +116,21 @@ class WinchHeaveModel:
         device=None,
         dtype: torch.dtype = torch.float32,
         component_dt: float | None = None,
+        delay: float = 0.0,
     ) -> HeaveHistory:
         """B independent winch heave histories of duration [s] at dt [s] (duration/dt + 1 samples).
 
         component_dt [s] (default dt) sets the default number of components (see `components`): the
         same components, generator and component_dt give the same sea sampled on any grid dt.
+        delay [s]: the same sea seen that late, z(t_k - delay), exactly (each component's phase
+        shifted by -omega_n delay).
         """
         comps = self.components(batch, duration, component_dt or dt, generator, device)
         n_samples = int(round(duration / dt)) + 1
-        return _heave_history(comps, comps.complex_amplitude() * self.transfer(comps), dt, n_samples, dtype)
+        c = comps.complex_amplitude() * self.transfer(comps)
+        if delay:
+            c = c * torch.exp(-1j * comps.omega.to(c.real.dtype) * delay)
+        return _heave_history(comps, c, dt, n_samples, dtype)
 
     def spectral_rms(self, omega_min: float | None = None, omega_max: float | None = None) -> float:
         """sqrt(int |H_net|^2 S d omega) over the model's band (or the given one) [m]."""

@@ -136,3 +136,32 @@ def suite_figure(table: pd.DataFrame, path: Path) -> Path:
     fig.legend(handles.values(), handles.keys(), fontsize=7, loc="center left", bbox_to_anchor=(0.85, 0.5))
     fig.suptitle("compensation / optimal bound on the same histories", y=1.04)
     return _save(fig, path)
+
+
+def robustness_figure(table: pd.DataFrame, path: Path) -> Path:
+    """One panel per perturbed axis: compensation % (mean over the seas) against the axis's value, one line
+    per controller (`ahc.reporting.robustness.robustness_table`)."""
+    from ahc.reporting.robustness import AXES
+
+    axes_used = [a for a in AXES if a in set(table["axis"])]
+    colour = {c: f"C{i % 10}" for i, c in enumerate(sorted(set(table["controller"])))}
+    cols = min(3, max(1, len(axes_used)))
+    rows_n = -(-max(1, len(axes_used)) // cols)
+    fig, panels = plt.subplots(rows_n, cols, figsize=(4.2 * cols, 3.1 * rows_n), squeeze=False)
+    for ax, axis in zip(panels.ravel(), axes_used):
+        label, unit = AXES[axis]
+        for controller, group in table[table["axis"] == axis].groupby("controller"):
+            mean = group.groupby("value")["compensation_pct"].mean()
+            ax.plot(mean.index * unit, mean.to_numpy(), marker="o", lw=1.2, color=colour[controller],
+                    label=controller)
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3)
+    for ax in panels.ravel()[len(axes_used):]:
+        ax.set_visible(False)
+    for row in panels:
+        row[0].set_ylabel("compensation [%], mean of the seas")
+    handles = {h.get_label(): h for ax in panels.ravel() for h in ax.get_lines()}
+    fig.subplots_adjust(right=0.86, hspace=0.45)
+    fig.legend(handles.values(), handles.keys(), fontsize=7, loc="center left", bbox_to_anchor=(0.87, 0.5))
+    fig.suptitle("robustness: the plant and the delays, one at a time", y=1.0)
+    return _save(fig, path)

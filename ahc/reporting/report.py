@@ -11,6 +11,7 @@ import pandas as pd
 
 from ahc.evaluation.traces import read_traces
 from ahc.reporting import figures
+from ahc.reporting.robustness import format_robustness, is_study, robustness_table
 from ahc.reporting.tables import SEAS, format_suite, format_table3, gather, headings, suite_table, table3
 from ahc.runinfo import atomic_write_bytes, atomic_write_csv
 
@@ -25,8 +26,10 @@ def _markdown(table: pd.DataFrame) -> str:
 
 
 def _psd_tables(root: Path) -> pd.DataFrame | None:
+    """Every psd.csv under root, with its ``run`` (as `gather`'s)."""
     paths = sorted(root.rglob("psd.csv"))
-    return pd.concat([pd.read_csv(p) for p in paths], ignore_index=True) if paths else None
+    tables = [pd.read_csv(p).assign(run=p.parent.relative_to(root).as_posix() or ".") for p in paths]
+    return pd.concat(tables, ignore_index=True) if tables else None
 
 
 def build_report(root: str | Path, out: str | Path | None = None) -> Path:
@@ -41,6 +44,19 @@ def build_report(root: str | Path, out: str | Path | None = None) -> Path:
     md = [f"# ahc report: `{root}`", "", f"{len(results)} rows from {results['run'].nunique()} runs "
           "(`results.csv`, `results.parquet`). Heave compensation %: mean +- std over seeds (n).", ""]
     psd = _psd_tables(root)
+    if is_study(results):  # the robustness study: every perturbation in one table; the rest on the nominal plant
+        table = robustness_table(results)
+        atomic_write_csv(out / "table_robustness.csv", table)
+        fig = figures.robustness_figure(table, out / "figures" / "robustness.png")
+        md += ["## Robustness: the plant and the delays", "",
+               "Compensation % averaged over the seas (the lowest fraction of the bound among them), the bound "
+               "solved on each perturbed plant; `worst fraction`: the controller's lowest over the grid "
+               "(`table_robustness.csv` has every sea).", "",
+               _markdown(format_robustness(table)), "", f"![robustness](figures/{fig.name})", ""]
+        nominal = results["perturbation"].isna() | (results["perturbation"] == "nominal")
+        results = results[nominal]
+        psd = None if psd is None else psd[psd["run"].isin(set(results["run"]))]
+        md += ["The tables below are on the nominal plant.", ""]
     heads = headings(results)
     if len(heads) > 1:  # the rope-limit suite: every heading in one table; the per-case tables at the paper's
         table = suite_table(results)

@@ -9,6 +9,17 @@ from numbers import Real
 _NON_NEGATIVE = frozenset({"g", "k_1p", "k_1m"})
 
 
+def check_param(name: str, value, prefix: str) -> None:
+    """Refuse a Table 2 value that is not a finite real number > 0 (>= 0 for g and the leakages),
+    naming ``prefix.name`` and what is allowed."""
+    allowed = ">= 0" if name in _NON_NEGATIVE else "> 0"
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise TypeError(f"{prefix}.{name} must be a real number, got {value!r}")
+    ok = value >= 0 if name in _NON_NEGATIVE else value > 0
+    if not (math.isfinite(value) and ok):
+        raise ValueError(f"{prefix}.{name} = {value!r} is out of range: must be finite and {allowed}")
+
+
 @dataclass(frozen=True)
 class WinchParams:
     """Winch parameters in SI units.
@@ -40,16 +51,7 @@ class WinchParams:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            value = getattr(self, f.name)
-            allowed = ">= 0" if f.name in _NON_NEGATIVE else "> 0"
-            if isinstance(value, bool) or not isinstance(value, Real):
-                raise TypeError(f"WinchParams.{f.name} must be a real number, got {value!r}")
-            ok = value >= 0 if f.name in _NON_NEGATIVE else value > 0
-            if not (math.isfinite(value) and ok):
-                raise ValueError(
-                    f"WinchParams.{f.name} = {value!r} is out of range: "
-                    f"must be finite and {allowed}"
-                )
+            check_param(f.name, getattr(self, f.name), "WinchParams")
 
     @property
     def max_rope_speed(self) -> float:

@@ -2,3 +2,4 @@
 # its config.yaml and metrics.csv beside it); runs at its own control step (0.1 s, 10 winch sub-steps).
 kind: policy
 path: builtin:ddpg
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

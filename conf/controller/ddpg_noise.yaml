@@ -3,3 +3,4 @@
 # so it passes less sensor noise to the winch; runs at its own control step (0.1 s, 10 sub-steps).
 kind: policy
 path: builtin:ddpg_noise
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

@@ -10,3 +10,4 @@ r_u: 1.0
 t_t: 0.5
 dt: 0.01
 u_max: 10.0
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

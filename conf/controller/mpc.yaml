@@ -14,3 +14,4 @@ predictor:
   ridge: 1.0e-8
 eps: 1.0e-6
 max_iter: 4000
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

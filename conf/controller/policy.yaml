@@ -3,3 +3,4 @@
 kind: policy
 path: ???
 name: null   # its name in metrics.csv and the reports (null: the agent, e.g. ddpg)
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

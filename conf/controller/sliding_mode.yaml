@@ -6,3 +6,4 @@ k: 1.0
 phi: 0.05
 dt: 0.01
 u_max: 10.0
+latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)
