@@ -9,7 +9,9 @@
 
 from __future__ import annotations
 
+import json
 import time
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -43,6 +45,11 @@ from ahc.runinfo import atomic_write_csv, completed_run, write_run_record
 from ahc.tracking import build_logger_config, log_once, require, table_scalars
 
 HEAVE_SOURCES = ("synthetic", "file")
+#: The synthetic seas of this process, by their config, control step and sensor delay: the jobs of a sweep
+#: (Hydra runs a multirun's jobs in one process) mostly share them. The latest few are kept (about 20 MB
+#: each for four seas x 3000 s at 100 Hz).
+_HEAVE_CACHE: OrderedDict[str, tuple] = OrderedDict()
+_HEAVE_CACHE_SIZE = 8
 
 
 @dataclass(frozen=True)
@@ -62,7 +69,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
 
     The laws and the MPC are designed on ``winch``; every controller runs on ``plant`` (default: winch),
     seeing the heave through ``sensor``, its commands delayed by ``actuator``. ``controller.latency_compensation``
-    (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first."""
+    (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first; its name
+    then ends in ``+predict``."""
     values = to_dict(node)
     plant = plant or winch
     compensation = values.pop("latency_compensation", "none")
@@ -100,7 +108,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
                           sensed_zdot=compensate_latency(exo.seen_zdot, sensor.latency_s, exo.dt, predictor))
         return run(exo, delay)
 
-    return Runner(name, dt, u_max, closed_loop)
+    return Runner(name if compensation == "none" else f"{name}+{compensation}", dt, u_max, closed_loop)
 
 
 def plant_columns(plant: PlantConfig, params: WinchParams, sensor: SensorConfig,
@@ -143,11 +151,20 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         record_dt = float(waves["dt"])
         seas_cfg = build_sea_states(cfg.sea_state)
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
-        seas, runs, z, zdot = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt)
-        headings = [next(iter(models.values())).heading_deg] * len(seas)
+        sea_key = json.dumps([to_dict(cfg.sea_state), to_dict(cfg.ship), waves, seeds, dt], sort_keys=True)
 
         def resynthesize(delay: float) -> tuple[np.ndarray, np.ndarray]:
-            return synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt, delay=delay)[2:]
+            key = f"{sea_key}|{delay!r}"
+            if key not in _HEAVE_CACHE:
+                _HEAVE_CACHE[key] = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt, delay)
+                while len(_HEAVE_CACHE) > _HEAVE_CACHE_SIZE:
+                    _HEAVE_CACHE.popitem(last=False)
+            _HEAVE_CACHE.move_to_end(key)
+            return _HEAVE_CACHE[key][2:]
+
+        z, zdot = resynthesize(0.0)
+        seas, runs = _HEAVE_CACHE[f"{sea_key}|0.0"][:2]
+        headings = [next(iter(models.values())).heading_deg] * len(seas)
     settle_s = cfg.settle_s
     n_record = (z.shape[1] - 1) // check_stride(record_dt, dt) + 1
     scored(settle_s, record_dt, n_record)  # before the runs

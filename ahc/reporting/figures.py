@@ -154,6 +154,8 @@ def robustness_figure(table: pd.DataFrame, path: Path) -> Path:
             mean = group.groupby("value")["compensation_pct"].mean()
             ax.plot(mean.index * unit, mean.to_numpy(), marker="o", lw=1.2, color=colour[controller],
                     label=controller)
+        if axis == "payload_kg":  # 0.25 to 10 t: factors, evenly spaced
+            ax.set_xscale("log")
         ax.set_xlabel(label)
         ax.grid(alpha=0.3)
     for ax in panels.ravel()[len(axes_used):]:
