@@ -19,7 +19,7 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check ahc tests bench scripts --select E,F,W
-	$(VENV)/bin/python -m pytest -q; rc=$$?; [ $$rc -eq 5 ] && echo "no tests collected" && rc=0; exit $$rc
+	$(VENV)/bin/python -m pytest -q -n auto --maxprocesses=4 --dist worksteal; rc=$$?; [ $$rc -eq 5 ] && echo "no tests collected" && rc=0; exit $$rc
 
 bench: $(STAMP)
 	$(VENV)/bin/python bench/wave_synthesis.py

@@ -16,6 +16,7 @@ waves:
 n_substeps: 10      # plant sub-steps per control step: delays resolve to 1 ms (laws) and 10 ms (the MPC)
 traces:
   enabled: false
+threads: 1          # small jobs: torch on 2 threads beside another job on 2 cores runs the policies 6x slower
 skip_existing: true # re-running the command with hydra.sweep.dir=<dir> completes a killed study
 
 hydra:

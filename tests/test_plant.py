@@ -145,6 +145,7 @@ def test_latency_compensation_predicts_the_heave_now_and_recovers_the_undelayed_
     def pct(e, compensation):
         runner = build_runner({"kind": "feedforward", "latency_compensation": compensation}, DESIGN, 1,
                               sensor=SensorConfig(latency_s=lag))
+        assert runner.name == {"none": "feedforward", "predict": "feedforward+predict"}[compensation]
         sig = signals(e, runner.run(e))
         return heave_compensation_pct(sig["z_winch"][:, keep], sig["compensated"][:, keep])[0]
 

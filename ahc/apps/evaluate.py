@@ -52,6 +52,16 @@ _HEAVE_CACHE: OrderedDict[str, tuple] = OrderedDict()
 _HEAVE_CACHE_SIZE = 8
 
 
+def _cached(key: str, make: Callable[[], tuple]) -> tuple:
+    """``make()``, or its result for the same key earlier in this process (`_HEAVE_CACHE`)."""
+    if key not in _HEAVE_CACHE:
+        _HEAVE_CACHE[key] = make()
+        while len(_HEAVE_CACHE) > _HEAVE_CACHE_SIZE:
+            _HEAVE_CACHE.popitem(last=False)
+    _HEAVE_CACHE.move_to_end(key)
+    return _HEAVE_CACHE[key]
+
+
 @dataclass(frozen=True)
 class Runner:
     """A controller ready to run: its name, control step dt [s], bound u_max and closed loop."""
@@ -153,17 +163,14 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         sea_key = json.dumps([to_dict(cfg.sea_state), to_dict(cfg.ship), waves, seeds, dt], sort_keys=True)
 
-        def resynthesize(delay: float) -> tuple[np.ndarray, np.ndarray]:
-            key = f"{sea_key}|{delay!r}"
-            if key not in _HEAVE_CACHE:
-                _HEAVE_CACHE[key] = synthetic_heave(models, seeds, float(waves["duration"]), record_dt, dt, delay)
-                while len(_HEAVE_CACHE) > _HEAVE_CACHE_SIZE:
-                    _HEAVE_CACHE.popitem(last=False)
-            _HEAVE_CACHE.move_to_end(key)
-            return _HEAVE_CACHE[key][2:]
+        def synthesize(delay: float) -> tuple:
+            return _cached(f"{sea_key}|{delay!r}", lambda: synthetic_heave(
+                models, seeds, float(waves["duration"]), record_dt, dt, delay))
 
-        z, zdot = resynthesize(0.0)
-        seas, runs = _HEAVE_CACHE[f"{sea_key}|0.0"][:2]
+        def resynthesize(delay: float) -> tuple[np.ndarray, np.ndarray]:
+            return synthesize(delay)[2:]
+
+        seas, runs, z, zdot = synthesize(0.0)
         headings = [next(iter(models.values())).heading_deg] * len(seas)
     settle_s = cfg.settle_s
     n_record = (z.shape[1] - 1) // check_stride(record_dt, dt) + 1

@@ -249,13 +249,13 @@ def run_actor(
     states = torch.empty(k, b, 4, dtype=dtype)
     actions = torch.empty(k, b, dtype=dtype)
     frames = None  # (b, history, frame): the last frames, oldest first
-    lim, swash = (design or winch).x_p_max, layout.frame - 2
+    lim, scale, swash = winch.x_p_max, (design or winch).x_p_max, layout.frame - 2
     sent = CommandQueue(actuator_delay, n_substeps)
     for i in range(k):
         states[i] = x
         obs = torch.addmm(offset[i], x, select)
         if drive:
-            obs[:, swash] = x[:, 0].clamp(-lim, lim) / lim
+            obs[:, swash] = x[:, 0].clamp(-lim, lim) / scale
         if history > 1:
             frames = (obs[:, None].repeat(1, history, 1) if frames is None
                       else torch.cat([frames[:, 1:], obs[:, None]], 1))
