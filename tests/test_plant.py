@@ -186,3 +186,28 @@ def test_bad_plant_sensor_and_actuator_values_are_refused_by_name():
         ActuatorConfig(latency_s=float("nan"))
     with pytest.raises(ValueError, match=r"controller.latency_compensation must be one of \('none', 'predict'\)"):
         build_runner({"kind": "pd", "latency_compensation": "kalman"}, DESIGN, 1)
+
+
+def test_the_mpc_predicts_its_preview_from_the_late_heave_that_much_further():
+    from ahc.prediction.latency import predict_from_late
+    from ahc.prediction.preview import heave_preview
+
+    dt, lag = 0.1, 0.1
+    z, zdot = _multisine(400.0, dt)
+    late_z, late_zdot = _multisine(400.0, dt, lag)
+    # without a latency: the predicted preview itself
+    np.testing.assert_array_equal(predict_from_late(z, 0.0, dt, 5)[..., 1:], heave_preview("predicted", z, z, 5, dt))
+    exo = exogenous(("sines",), (0,), z, zdot, dt, dt)
+    late = exo.__class__(**{**exo.__dict__, "sensed_z": late_z, "sensed_zdot": late_zdot})
+    node = {"kind": "mpc", "preview": "predicted", "horizon": 20}
+    keep = slice(800, None)  # after both predictors' first fits (order 128 + horizon + 512 samples)
+
+    def pct(e, compensation, latency):
+        runner = build_runner({**node, "latency_compensation": compensation}, DESIGN, 1,
+                              sensor=SensorConfig(latency_s=latency))
+        sig = signals(e, runner.run(e))
+        return heave_compensation_pct(sig["z_winch"][:, keep], sig["compensated"][:, keep])[0]
+
+    ideal = pct(exo, "none", 0.0)
+    assert pct(late, "none", lag) < ideal - 1.0
+    assert pct(late, "predict", lag) == pytest.approx(ideal, abs=0.05)

@@ -79,8 +79,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
 
     The laws and the MPC are designed on ``winch``; every controller runs on ``plant`` (default: winch),
     seeing the heave through ``sensor``, its commands delayed by ``actuator``. ``controller.latency_compensation``
-    (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first; its name
-    then ends in ``+predict``."""
+    (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first (the
+    MPC: its preview, that much further); its name then ends in ``+predict``."""
     values = to_dict(node)
     plant = plant or winch
     compensation = values.pop("latency_compensation", "none")
@@ -90,8 +90,9 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     kind = values.get("kind")
     if kind == "mpc":
         mpc = build_mpc(values, winch)
-        name, dt, u_max, steps, predictor = mpc.name, mpc.dt, mpc.u_max, n_substeps, mpc.cfg.predictor
-        run = lambda exo, delay: run_mpc(mpc, exo, plant, steps, actuator_delay=delay)  # noqa: E731
+        name, dt, u_max, steps, predictor = mpc.name, mpc.dt, mpc.u_max, n_substeps, None
+        lead = sensor.latency_s if compensation == "predict" else 0.0  # predicted in its preview
+        run = lambda exo, delay: run_mpc(mpc, exo, plant, steps, actuator_delay=delay, latency_s=lead)  # noqa: E731
     elif kind != "policy":
         law = build_controller(values, winch)
         name, dt, u_max, steps, predictor = law.name, law.dt, law.u_max, n_substeps, ARConfig()
@@ -113,7 +114,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     delay = delay_substeps(actuator.latency_s, h, "actuator.latency_s")
 
     def closed_loop(exo: Exogenous) -> Rollout:
-        if compensation == "predict" and sensor.latency_s > 0:
+        if compensation == "predict" and sensor.latency_s > 0 and predictor is not None:
             exo = replace(exo, sensed_z=compensate_latency(exo.seen_z, sensor.latency_s, exo.dt, predictor),
                           sensed_zdot=compensate_latency(exo.seen_zdot, sensor.latency_s, exo.dt, predictor))
         return run(exo, delay)

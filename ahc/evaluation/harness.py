@@ -267,13 +267,16 @@ def run_actor(
 
 
 def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams = WinchParams(),
-            n_substeps: int = 10, actuator_delay: int = 0) -> Rollout:
+            n_substeps: int = 10, actuator_delay: int = 0, latency_s: float = 0.0) -> Rollout:
     """The closed loop of `ModelPredictiveController` at exo.dt on the plant ``winch``, from rest: at t_k
     it measures the winch state and gets the heave preview of its config (`ahc.prediction.preview`, from
     the measured heave z_winch + noise for ``predicted`` and ``none``; ``perfect`` is the true future)
     and the commanded reference over the horizon; the disturbance acts on the plant only;
-    actuator_delay: sub-steps from a command to the swash."""
+    actuator_delay: sub-steps from a command to the swash; latency_s [s]: the sensed heave's latency to
+    compensate (`ahc.prediction.latency`: ``predicted`` predicts latency_s further, ``none`` holds the
+    heave now predicted)."""
     from ahc.plant import CommandQueue
+    from ahc.prediction.latency import predict_from_late
     from ahc.prediction.preview import heave_preview
     from ahc.winch import WinchStepper
 
@@ -281,7 +284,12 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
     if not math.isclose(cfg.dt, exo.dt, rel_tol=1e-9):
         raise ValueError(f"controller mpc runs at dt = {cfg.dt} s but the signals are at {exo.dt} s")
     b, k = exo.z.shape
-    target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)
+    if latency_s > 0 and cfg.preview != "perfect":
+        ahead = predict_from_late(exo.measured_z, latency_s, exo.dt, cfg.horizon if cfg.preview == "predicted" else 0,
+                                  cfg.predictor)
+        target = ahead[..., 1:] if cfg.preview == "predicted" else np.repeat(ahead, cfg.horizon, axis=-1)
+    else:
+        target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)
     if exo.reference is not None:
         target = target - heave_preview("perfect", exo.reference[..., 0], exo.reference[..., 0], cfg.horizon, exo.dt)
     stepper = WinchStepper(winch, exo.dt, n_substeps, dtype=torch.float64, check_finite=False)
