@@ -115,7 +115,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
 
     def closed_loop(exo: Exogenous) -> Rollout:
         if compensation == "predict" and sensor.latency_s > 0 and predictor is not None:
-            exo = replace(exo, sensed_z=compensate_latency(exo.seen_z, sensor.latency_s, exo.dt, predictor),
+            exo = replace(exo, sensed_z=compensate_latency(exo.seen_z, sensor.latency_s, exo.dt, predictor,
+                                                           rate=exo.seen_zdot),
                           sensed_zdot=compensate_latency(exo.seen_zdot, sensor.latency_s, exo.dt, predictor))
         return run(exo, delay)
 

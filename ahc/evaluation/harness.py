@@ -286,7 +286,7 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
     b, k = exo.z.shape
     if latency_s > 0 and cfg.preview != "perfect":
         ahead = predict_from_late(exo.measured_z, latency_s, exo.dt, cfg.horizon if cfg.preview == "predicted" else 0,
-                                  cfg.predictor)
+                                  cfg.predictor, rate=exo.seen_zdot)
         target = ahead[..., 1:] if cfg.preview == "predicted" else np.repeat(ahead, cfg.horizon, axis=-1)
     else:
         target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)

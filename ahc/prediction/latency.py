@@ -18,9 +18,10 @@ LATENCY_COMPENSATION = ("none", "predict")
 
 
 def predict_from_late(seen: np.ndarray, latency_s: float, dt: float, horizon: int = 0,
-                      predictor: ARConfig = ARConfig()) -> np.ndarray:
+                      predictor: ARConfig = ARConfig(), rate: np.ndarray | None = None) -> np.ndarray:
     """(B, K, horizon + 1) estimates of x(t_k + j dt), j = 0..horizon, from seen (B, K) = x(t_k - latency_s)
-    at dt [s]."""
+    at dt [s]. Before the predictor's first fit (it holds the last sample then) the held value is
+    seen + latency_s * rate, with rate (B, K) the reported rate of x, when it is given."""
     seen = np.asarray(seen, dtype=np.float64)
     q = latency_s / dt
     lo = math.floor(q + 1e-9)
@@ -28,12 +29,18 @@ def predict_from_late(seen: np.ndarray, latency_s: float, dt: float, horizon: in
     need = lo + horizon + (frac > 0)  # steps ahead of the last reported sample
     full = seen[..., None]  # full[..., m]: x(t_k - latency_s + m dt)
     if need:
-        full = np.concatenate([full, ARPredictor(predictor, need, dt).predict(seen)], axis=-1)
+        ar = ARPredictor(predictor, need, dt)
+        full = np.concatenate([full, ar.predict(seen)], axis=-1)
     idx = lo + np.arange(horizon + 1)
-    return full[..., idx] if frac == 0.0 else (1 - frac) * full[..., idx] + frac * full[..., idx + 1]
+    out = full[..., idx] if frac == 0.0 else (1 - frac) * full[..., idx] + frac * full[..., idx + 1]
+    if need and rate is not None:
+        hold = min(seen.shape[1], ar.first_fit_index)
+        out[:, :hold] = (seen[:, :hold] + latency_s * np.asarray(rate, dtype=np.float64)[:, :hold])[..., None]
+    return out
 
 
-def compensate_latency(seen: np.ndarray, latency_s: float, dt: float, predictor: ARConfig = ARConfig()) -> np.ndarray:
-    """(B, K) estimates of x(t_k) from seen (B, K) = x(t_k - latency_s) at dt [s]; seen itself when
-    latency_s is 0."""
-    return predict_from_late(seen, latency_s, dt, 0, predictor)[..., 0]
+def compensate_latency(seen: np.ndarray, latency_s: float, dt: float, predictor: ARConfig = ARConfig(),
+                       rate: np.ndarray | None = None) -> np.ndarray:
+    """(B, K) estimates of x(t_k) from seen (B, K) = x(t_k - latency_s) at dt [s] (`predict_from_late`, j = 0);
+    seen itself when latency_s is 0."""
+    return predict_from_late(seen, latency_s, dt, 0, predictor, rate)[..., 0]
