@@ -133,6 +133,10 @@ def test_latency_compensation_predicts_the_heave_now_and_recovers_the_undelayed_
     assert error[start:].max() < 5e-3 and error[12000:].max() < 5e-4
     for wrong in (lag - dt, lag + dt):  # one step off: up to max |zdot| dt = 2.7 cm
         assert np.abs(compensate_latency(late_z, wrong, dt) - z)[0, start:].max() > 1e-2
+    # before the first fit: the late heave carried forward by its reported rate, to O(lag^2)
+    early = compensate_latency(late_z, lag, dt, rate=late_zdot)[0, :start - 60]
+    np.testing.assert_array_equal(early, (late_z + lag * late_zdot)[0, :start - 60])
+    assert np.abs(early - z[0, :start - 60]).max() <= 0.5 * lag**2 * 2.1  # max |zddot| <= sum a w^2 = 2.1 m/s^2
     # a half step: linear between the two whole-step predictions
     half = compensate_latency(_multisine(300.0, 0.1, 0.05)[0], 0.05, 0.1)
     np.testing.assert_allclose(half[0, 700:], _multisine(300.0, 0.1)[0][0, 700:], atol=0.01)
