@@ -144,7 +144,9 @@ def robustness_figure(table: pd.DataFrame, path: Path) -> Path:
     from ahc.reporting.robustness import AXES
 
     axes_used = [a for a in AXES if a in set(table["axis"])]
-    colour = {c: f"C{i % 10}" for i, c in enumerate(sorted(set(table["controller"])))}
+    names = sorted(set(table["controller"]))
+    palette = plt.get_cmap("tab20" if len(names) > 10 else "tab10")  # one colour per controller
+    colour = {c: palette(i % palette.N) for i, c in enumerate(names)}
     cols = min(3, max(1, len(axes_used)))
     rows_n = -(-max(1, len(axes_used)) // cols)
     fig, panels = plt.subplots(rows_n, cols, figsize=(4.2 * cols, 3.1 * rows_n), squeeze=False)
