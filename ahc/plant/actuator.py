@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
 
 import torch
 
-from ahc.config_keys import is_number
+from ahc.plant.delay import check_latency
 
 
 @dataclass(frozen=True)
@@ -19,8 +18,7 @@ class ActuatorConfig:
     latency_s: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (is_number(self.latency_s) and math.isfinite(self.latency_s) and self.latency_s >= 0):
-            raise ValueError(f"actuator.latency_s must be a finite number >= 0 s, got {self.latency_s!r}")
+        check_latency(self.latency_s, "actuator.latency_s")
 
 
 def arriving_command(k: int, j: int, n_substeps: int, delay: int) -> int:

@@ -4,6 +4,14 @@ from __future__ import annotations
 
 import math
 
+from ahc.config_keys import is_number
+
+
+def check_latency(latency_s, key: str) -> None:
+    """Refuse a latency [s] that is not a finite number >= 0, naming ``key``."""
+    if not (is_number(latency_s) and math.isfinite(latency_s) and latency_s >= 0):
+        raise ValueError(f"{key} must be a finite number >= 0 s, got {latency_s!r}")
+
 
 def delay_substeps(latency_s: float, h: float, key: str) -> int:
     """latency_s [s] as a whole number of sub-steps of h [s], or a ValueError naming ``key``, the

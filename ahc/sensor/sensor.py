@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ahc.config_keys import is_number
+from ahc.plant.delay import check_latency
 
 SENSOR_KINDS = ("ideal",)
 
@@ -32,8 +33,7 @@ class SensorConfig:
     def __post_init__(self) -> None:
         if self.kind not in SENSOR_KINDS:
             raise ValueError(f"sensor.kind must be one of {SENSOR_KINDS}, got {self.kind!r}")
-        if not (is_number(self.latency_s) and math.isfinite(self.latency_s) and self.latency_s >= 0):
-            raise ValueError(f"sensor.latency_s must be a finite number >= 0 s, got {self.latency_s!r}")
+        check_latency(self.latency_s, "sensor.latency_s")
         if not (is_number(self.scale) and math.isfinite(self.scale) and self.scale > 0):
             raise ValueError(f"sensor.scale must be a finite number > 0, got {self.scale!r}")
 
