@@ -1,7 +1,9 @@
 """One controller over the paper's 4 sea states x 10000 s (issue target: under 10 s on the 2-core CPU).
 
 Times each stage of `ahc-evaluate`'s pipeline at the default 100 Hz control step: heave synthesis
-(4 x 1e6 samples with the rate), the compiled closed loop, metrics + PSDs, and the Rerun traces.
+(4 x 1e6 samples with the rate), the compiled closed loop, metrics + PSDs, and the Rerun traces; and
+apart, the Kalman heave estimator (`estimator=kalman` with the paper's noise model) on the same
+histories, which a noise case adds in front of the loop.
 A first call of the loop compiles it (numba caches it on disk); it is timed separately.
 
     .venv/bin/python bench/evaluate_speed.py [controller]      # pd (default), feedforward, lqi, sliding_mode
@@ -20,11 +22,13 @@ import torch
 
 from ahc.config import build_heave_model
 from ahc.controllers import CONTROLLERS
+from ahc.estimation import EstimatorConfig, estimate_heave
 from ahc.evaluation.harness import (
     Scenario, exogenous, metrics_table, psd_table, run_law, signals, synthetic_heave, trace_dict,
 )
 from ahc.evaluation.traces import write_traces
 from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.signals import FlatSpectrum
 from ahc.winch import WinchParams
 
 
@@ -50,6 +54,11 @@ def main(kind: str = "pd") -> None:
     with tempfile.TemporaryDirectory() as tmp:
         write_traces(Path(tmp) / "traces.rrd", np.arange(sig["z_winch"].shape[1]) * 0.1, trace_dict(exo, sig))
     t5 = time.perf_counter()
+    kalman, noise = EstimatorConfig(kind="kalman"), FlatSpectrum(1e-3, 3.14, 30.0)
+    estimate_heave(kalman, exo.z[:, :3000], exo.zdot[:, :3000], law.dt, noise)  # compile (or load the cache)
+    t6 = time.perf_counter()
+    estimate_heave(kalman, exo.z, exo.zdot, law.dt, noise)
+    t7 = time.perf_counter()
     steps = exo.z.size
     print(f"controller={kind} dt={law.dt} s runs={exo.z.shape[0]} steps={steps}")
     print(f"heave_synthesis_s={t1 - t0:.3f}")
@@ -57,6 +66,7 @@ def main(kind: str = "pd") -> None:
     print(f"closed_loop_s={t3 - t2:.3f} ({steps / (t3 - t2) / 1e6:.1f} M steps/s)")
     print(f"metrics_and_psd_s={t4 - t3:.3f}")
     print(f"traces_s={t5 - t4:.3f}")
+    print(f"kalman_estimator_s={t7 - t6:.3f} (+{100 * (t7 - t6) / (t1 - t0 + t3 - t2 + t4 - t3):.0f} % of seconds=)")
     print("compensation_pct=" + "/".join(f"{v:.2f}" for v in table["compensation_pct"]))
     print(f"seconds={t1 - t0 + t3 - t2 + t4 - t3:.3f}")
 

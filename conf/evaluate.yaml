@@ -9,6 +9,7 @@ defaults:
   - winch: paper      # the design model: the classical laws, the MPC and training use it
   - plant: nominal    # the winch the closed loop simulates (nominal: the design model; docs/robustness.md)
   - sensor: ideal     # the heave the controller is told: latency_s, scale
+  - estimator: none   # kalman | lowpass: the heave and rate estimated from the noisy measurement (docs/estimation.md)
   - actuator: ideal   # the drive: latency_s from a command to the swash
   - controller: pd
   - noise: none

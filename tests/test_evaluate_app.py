@@ -61,6 +61,21 @@ def test_noise_case_reports_the_snr_and_an_override_after_the_case_wins(tmp_path
     assert not (out / "traces.rrd").exists()
 
 
+def test_the_kalman_estimator_takes_the_high_noise_out_of_what_the_controller_sees(tmp_path):
+    rows = {}
+    for estimator in ("none", "kalman"):
+        proc, out = _run(tmp_path, "scenario=noise_high", f"estimator={estimator}", "controller=feedforward",
+                         "sea_state=moderate", "traces=false", name=estimator)
+        assert proc.returncode == 0, proc.stderr
+        rows[estimator] = pd.read_csv(out / "metrics.csv").iloc[0]
+    raw, kalman = rows["none"], rows["kalman"]
+    assert (raw["estimator"], kalman["estimator"]) == ("none", "kalman")
+    assert raw["snr_db"] == kalman["snr_db"]  # the same measurement
+    assert "estimate_snr_db" not in raw and kalman["estimate_snr_db"] > kalman["snr_db"] + 20
+    # measured (seed 0, 400 s): 77 % raw, 96 % behind the estimator
+    assert kalman["compensation_pct"] > raw["compensation_pct"] + 15
+
+
 def test_a_recorded_history_is_evaluated_like_a_synthetic_one(tmp_path):
     t = np.arange(3001) * 0.1
     csv = tmp_path / "mru.csv"
@@ -117,6 +132,9 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
                                                      "sub-step 0.01 s"),
+        ("estimator=particle", "Available options"),
+        ("estimator=kalman estimator.noise_density=-1", "estimator.noise_density must be null or a finite number >= 0"),
+        ("estimator=kalman +estimator.gain=1", "unknown key(s) ['gain'] in 'estimator'"),
     ],
 )
 def test_bad_input_is_refused_with_the_key_named_and_no_metrics_written(tmp_path, override, message):

@@ -34,6 +34,7 @@ from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
     run_mpc, scored, signals, synthetic_heave, trace_dict, with_oracle,
 )
+from ahc.estimation import EstimatorConfig, estimate_heave
 from ahc.evaluation.traces import write_traces
 from ahc.plant import ActuatorConfig, PlantConfig, build_plant, delay_substeps
 from ahc.prediction.autoregressive import ARConfig
@@ -140,6 +141,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     plant_cfg = build_plant(cfg.get("plant"))
     plant = plant_cfg.params(winch)
     sensor = build(SensorConfig, cfg.get("sensor", {}), "sensor")
+    estimator = build(EstimatorConfig, cfg.get("estimator", {}), "estimator")
     actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
     controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator)
     scenario = build_scenario(cfg.scenario)
@@ -186,12 +188,17 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     )
     sensed_z, sensed_zdot = sensed_heave(sensor, z, zdot, dt, resynthesize)
     exo = replace(exo, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
+    spectrum = None if noise is None else noise.spectrum
+    estimate = estimate_heave(estimator, exo.measured_z, exo.measured_zdot, dt, spectrum)
+    if estimate is not None:
+        exo = replace(exo, sensed_z=estimate[0], sensed_zdot=estimate[1], estimated=True)
     sig = signals(exo, controller.run(exo))
     table = metrics_table(exo, sig, controller.name, scenario, plant, controller.u_max, settle_s)
     table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), plant)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
     table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
+    table["estimator"] = estimator.kind
     if "perturbation" in choices:  # a point of the robustness grid (conf/robustness.yaml)
         table.insert(6, "perturbation", choices["perturbation"])
     for column, value in plant_columns(plant_cfg, plant, sensor, actuator).items():

@@ -56,6 +56,8 @@ class Exogenous:
     stride: samples per record step (metrics grid dt * stride); headings: each run's wave heading [deg]
     (None: not known, e.g. a recorded history). sensed_z, sensed_zdot (B, K): the heave [m] and rate
     [m/s] the motion sensor tells the controller at t_k (`ahc.sensor`: late, scaled); None: z, zdot.
+    estimated: sensed_z, sensed_zdot are an estimate from the noisy measurement (`ahc.estimation`), so the
+    noise is already in them and the controller is not given it again.
     """
 
     sea_states: tuple[str, ...]
@@ -70,6 +72,12 @@ class Exogenous:
     headings: tuple[float, ...] | None = None
     sensed_z: np.ndarray | None = None
     sensed_zdot: np.ndarray | None = None
+    estimated: bool = False
+
+    @property
+    def input_noise(self) -> np.ndarray | None:
+        """The noise (B, K, 2) added to what the controller is told: None once an estimator has seen it."""
+        return None if self.estimated else self.noise
 
     @property
     def seen_z(self) -> np.ndarray:
@@ -83,8 +91,13 @@ class Exogenous:
 
     @property
     def measured_z(self) -> np.ndarray:
-        """The heave a motion sensor reports at t_k: what it sees + its noise [m] (B, K)."""
-        return self.seen_z if self.noise is None else self.seen_z + self.noise[..., 0]
+        """The heave the controller is told at t_k [m] (B, K): what the sensor sees + its noise, or the estimate."""
+        return self.seen_z if self.input_noise is None else self.seen_z + self.input_noise[..., 0]
+
+    @property
+    def measured_zdot(self) -> np.ndarray:
+        """The heave rate the controller is told at t_k [m/s] (B, K), as `measured_z`."""
+        return self.seen_zdot if self.input_noise is None else self.seen_zdot + self.input_noise[..., 1]
 
     @property
     def labels(self) -> list[str]:
@@ -190,7 +203,7 @@ def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), 
     if not math.isclose(law.dt, exo.dt, rel_tol=1e-9):
         raise ValueError(f"controller {law.name} runs at dt = {law.dt} s but the signals are at {exo.dt} s")
     r = run_linear_law(
-        law, exo.seen_z, exo.seen_zdot, winch, n_substeps, noise=exo.noise, disturbance=exo.disturbance,
+        law, exo.seen_z, exo.seen_zdot, winch, n_substeps, noise=exo.input_noise, disturbance=exo.disturbance,
         reference=exo.reference, actuator_delay=actuator_delay,
     )
     return Rollout(r.states, r.actions)
@@ -226,8 +239,9 @@ def run_actor(
         return torch.full((k, b), default, dtype=dtype) if x is None else torch.as_tensor(x, dtype=dtype).T.contiguous()
 
     z, zdot = col(exo.seen_z), col(exo.seen_zdot)
-    nz = col(None) if exo.noise is None else col(exo.noise[..., 0])
-    nzd = col(None) if exo.noise is None else col(exo.noise[..., 1])
+    noise = exo.input_noise
+    nz = col(None) if noise is None else col(noise[..., 0])
+    nzd = col(None) if noise is None else col(noise[..., 1])
     r = col(None) if exo.reference is None else col(exo.reference[..., 0])
     rd = col(None) if exo.reference is None else col(exo.reference[..., 1])
     d = None if exo.disturbance is None else col(exo.disturbance)
@@ -322,8 +336,8 @@ def run_policy(
     from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave, RecordedSignal
 
     if exo.sensed_z is not None or exo.sensed_zdot is not None:
-        raise ValueError("run_policy runs the env, which observes the heave itself: a sensor delay or scale "
-                         "needs run_actor or run_law")
+        raise ValueError("run_policy runs the env, which observes the heave itself: a sensor delay or scale, "
+                         "or an estimator, needs run_actor or run_law")
     b, k = exo.z.shape
     cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero",
                     observe_drive=drive)
@@ -365,6 +379,8 @@ def signals(exo: Exogenous, rollout: Rollout) -> dict[str, np.ndarray]:
     }
     if exo.noise is not None:
         out["noise_z"], out["noise_zdot"] = exo.noise[:, ::s, 0], exo.noise[:, ::s, 1]
+    if exo.estimated:  # the heave estimate the controller acts on
+        out["z_estimated"] = exo.seen_z[:, ::s]
     if exo.disturbance is not None:
         out["disturbance"] = exo.disturbance[:, ::s]
     return out
@@ -411,6 +427,8 @@ def metrics_table(
         rows["tracking_rms_m"] = metrics.tracking_rms_error(sig["compensated"][:, window], sig["reference"][:, window])
     if "noise_z" in sig:
         rows["snr_db"] = metrics.snr_db(z, sig["noise_z"])
+    if "z_estimated" in sig:  # the estimate's error as the noise of eq. (29)
+        rows["estimate_snr_db"] = metrics.snr_db(z, sig["z_estimated"] - z)
     return pd.DataFrame(rows)
 
 

@@ -27,15 +27,15 @@ from ahc.runinfo import atomic_path
 
 SIGNALS = (
     "z_winch", "z_w", "compensated", "reference", "u_p", "x_p", "pressure", "reward", "noise_z", "noise_zdot",
-    "disturbance",
+    "disturbance", "z_estimated",
 )
 
 #: Unit of each signal ("-": dimensionless).
-UNITS = dict(zip(SIGNALS, ("m", "m", "m", "m", "-", "-", "MPa", "-", "m", "m/s", "m/s^2")))
+UNITS = dict(zip(SIGNALS, ("m", "m", "m", "m", "-", "-", "MPa", "-", "m", "m/s", "m/s^2", "m")))
 
 #: Blueprint rows: view name -> the signals it plots.
 VIEWS = {
-    "heave": ("z_winch", "z_w", "compensated", "reference"),
+    "heave": ("z_winch", "z_w", "compensated", "reference", "z_estimated"),
     "control": ("u_p", "x_p"),
     "pressure": ("pressure",),
     "reward": ("reward",),
