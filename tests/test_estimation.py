@@ -147,6 +147,19 @@ def test_the_lowpass_is_down_3_db_at_its_cutoff():
     assert abs(h[0]) == pytest.approx(1 / math.sqrt(2), rel=1e-6)
 
 
+def test_a_finer_sensor_grid_samples_the_same_sea_and_noise():
+    # ahc-evaluate's sensor.rate_hz builds the measurement on a finer grid from the same seeds
+    from ahc.config import build_heave_model
+    from ahc.evaluation.harness import exogenous, synthetic_heave
+    from ahc.ocean.spectra import PAPER_SEA_STATES
+
+    models = {"moderate": build_heave_model(PAPER_SEA_STATES["moderate"], {}, {})}
+    coarse = exogenous(*synthetic_heave(models, [3], 200.0, 0.1, 0.1), 0.1, 0.1, HIGH)
+    fine = exogenous(*synthetic_heave(models, [3], 200.0, 0.1, 0.01), 0.1, 0.01, HIGH)
+    assert np.allclose(fine.z[:, ::10], coarse.z, atol=1e-9) and np.allclose(fine.zdot[:, ::10], coarse.zdot, atol=1e-9)
+    assert np.allclose(fine.noise[:, ::10], coarse.noise, atol=1e-9)
+
+
 def test_none_leaves_the_measurement_to_the_controller():
     assert estimate_heave(EstimatorConfig(), np.zeros((1, 5)), np.zeros((1, 5)), 0.1) is None
 
@@ -170,6 +183,19 @@ def test_bad_estimator_config_is_refused_by_name(values, message):
     with pytest.raises(ValueError) as err:
         EstimatorConfig(**values)
     assert message in str(err.value)
+
+
+def test_a_sensor_rate_must_be_a_whole_multiple_of_the_control_rate():
+    from ahc.sensor import SensorConfig
+
+    assert SensorConfig().samples_per_step(0.1) == 1 and SensorConfig(rate_hz=100.0).samples_per_step(0.1) == 10
+    with pytest.raises(ValueError, match=r"sensor.rate_hz = 15 Hz does not divide the control step 0.1 s: allowed "
+                                         r"are whole multiples of the control rate 10 Hz \(10, 20, 30, ...\)"):
+        SensorConfig(rate_hz=15.0).samples_per_step(0.1)
+    with pytest.raises(ValueError, match="sensor.rate_hz = 5 Hz does not divide"):
+        SensorConfig(rate_hz=5.0).samples_per_step(0.1)
+    with pytest.raises(ValueError, match="sensor.rate_hz must be null or a finite number > 0"):
+        SensorConfig(rate_hz=-10.0)
 
 
 def test_bad_measurements_are_refused():

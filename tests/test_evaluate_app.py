@@ -76,6 +76,18 @@ def test_the_kalman_estimator_takes_the_high_noise_out_of_what_the_controller_se
     assert kalman["compensation_pct"] > raw["compensation_pct"] + 15
 
 
+def test_a_policy_behind_the_estimator_gains_from_a_sensor_faster_than_its_step(tmp_path):
+    pct = {}
+    for rate in ("null", "100"):
+        proc, out = _run(tmp_path, "controller=ddpg", "scenario=noise_high", "estimator=kalman",
+                         f"sensor.rate_hz={rate}", "sea_state=slight", "traces=false", name=f"rate_{rate}")
+        assert proc.returncode == 0, proc.stderr
+        row = pd.read_csv(out / "metrics.csv").iloc[0]
+        pct[rate] = row["compensation_pct"]
+    # measured (seed 0, 400 s): 48 % with the estimator on the policy's 10 Hz, 82 % on a 100 Hz sensor
+    assert pct["100"] > pct["null"] + 20 and pct["100"] > 75
+
+
 def test_a_recorded_history_is_evaluated_like_a_synthetic_one(tmp_path):
     t = np.arange(3001) * 0.1
     csv = tmp_path / "mru.csv"
@@ -133,6 +145,7 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
                                                      "sub-step 0.01 s"),
         ("estimator=particle", "Available options"),
+        ("controller=ddpg sensor.rate_hz=15", "sensor.rate_hz = 15 Hz does not divide the control step 0.1 s"),
         ("estimator=kalman estimator.noise_density=-1", "estimator.noise_density must be null or a finite number >= 0"),
         ("estimator=kalman +estimator.gain=1", "unknown key(s) ['gain'] in 'estimator'"),
     ],

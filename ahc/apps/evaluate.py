@@ -124,13 +124,24 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     return Runner(name if compensation == "none" else f"{name}+{compensation}", dt, u_max, closed_loop)
 
 
+def _sensor_samples(exo: Exogenous, sensor: SensorConfig, synthesize, resynthesize, step: float,
+                    record_dt: float, noise) -> Exogenous:
+    """The measurement of exo's runs at the sensor's step [s] (a whole fraction of the control step): the
+    same seas and noise realisations (both depend on their seeds, not on the grid) sampled finer."""
+    _, _, z, zdot = synthesize(0.0, step)
+    fine = exogenous(exo.sea_states, exo.seeds, z, zdot, record_dt, step, None if noise is None else noise.spectrum)
+    late = None if resynthesize is None else (lambda delay: resynthesize(delay, step))
+    sensed_z, sensed_zdot = sensed_heave(sensor, z, zdot, step, late)
+    return replace(fine, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
+
+
 def plant_columns(plant: PlantConfig, params: WinchParams, sensor: SensorConfig,
                   actuator: ActuatorConfig) -> dict:
     """metrics.csv's record of the simulated plant and the delays (SI units)."""
     return {
         "plant": plant.name, "payload_kg": params.m, "K_oil_pa": params.K_oil, "T_w_s": params.T_w,
         "leakage_m3_s_pa": params.k_1p + params.k_1m, "sensor_latency_s": sensor.latency_s,
-        "sensor_scale": sensor.scale, "actuator_latency_s": actuator.latency_s,
+        "sensor_scale": sensor.scale, "sensor_rate_hz": sensor.rate_hz, "actuator_latency_s": actuator.latency_s,
     }
 
 
@@ -144,6 +155,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     estimator = build(EstimatorConfig, cfg.get("estimator", {}), "estimator")
     actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
     controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator)
+    sensor.samples_per_step(controller.dt)  # a sensor rate off the control grid is refused before the runs
     scenario = build_scenario(cfg.scenario)
     dt = controller.dt
     noise, dist = build_noise(cfg.noise, dt), build_disturbance(cfg.disturbance, dt)
@@ -156,9 +168,13 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         if report.gaps:
             print(report)
         record_dt = h.dt
-        z, zdot = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, dt)
+
+        def synthesize(delay: float, step: float = dt) -> tuple:  # the record on the grid ``step``
+            zs, zdots = resample_record(h.z.double().numpy(), h.zdot.double().numpy(), record_dt, step)
+            return seas, runs, zs.repeat(len(seeds), 0), zdots.repeat(len(seeds), 0)
+
         seas, runs, headings = (str(cfg.heave.name),) * len(seeds), tuple(seeds), None
-        z, zdot = z.repeat(len(seeds), 0), zdot.repeat(len(seeds), 0)
+        _, _, z, zdot = synthesize(0.0)
         resynthesize = None
     else:
         waves = to_dict(cfg.waves)
@@ -167,12 +183,12 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         models = {name: build_heave_model(sea, cfg.ship, waves) for name, sea in seas_cfg.items()}
         sea_key = json.dumps([to_dict(cfg.sea_state), to_dict(cfg.ship), waves, seeds, dt], sort_keys=True)
 
-        def synthesize(delay: float) -> tuple:
-            return _cached(f"{sea_key}|{delay!r}", lambda: synthetic_heave(
-                models, seeds, float(waves["duration"]), record_dt, dt, delay))
+        def synthesize(delay: float, step: float = dt) -> tuple:
+            return _cached(f"{sea_key}|{delay!r}|{step!r}", lambda: synthetic_heave(
+                models, seeds, float(waves["duration"]), record_dt, step, delay))
 
-        def resynthesize(delay: float) -> tuple[np.ndarray, np.ndarray]:
-            return synthesize(delay)[2:]
+        def resynthesize(delay: float, step: float = dt) -> tuple[np.ndarray, np.ndarray]:
+            return synthesize(delay, step)[2:]
 
         seas, runs, z, zdot = synthesize(0.0)
         headings = [next(iter(models.values())).heading_deg] * len(seas)
@@ -188,10 +204,13 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     )
     sensed_z, sensed_zdot = sensed_heave(sensor, z, zdot, dt, resynthesize)
     exo = replace(exo, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
-    spectrum = None if noise is None else noise.spectrum
-    estimate = estimate_heave(estimator, exo.measured_z, exo.measured_zdot, dt, spectrum)
-    if estimate is not None:
-        exo = replace(exo, sensed_z=estimate[0], sensed_zdot=estimate[1], estimated=True)
+    if estimator.kind != "none":  # the estimate from every sensor sample, read at each control step
+        n = sensor.samples_per_step(dt)
+        measured = exo if n == 1 else _sensor_samples(exo, sensor, synthesize, resynthesize, dt / n, record_dt,
+                                                      noise)
+        spectrum = None if noise is None else noise.spectrum
+        z_hat, zdot_hat = estimate_heave(estimator, measured.measured_z, measured.measured_zdot, dt / n, spectrum)
+        exo = replace(exo, sensed_z=z_hat[:, ::n], sensed_zdot=zdot_hat[:, ::n], estimated=True)
     sig = signals(exo, controller.run(exo))
     table = metrics_table(exo, sig, controller.name, scenario, plant, controller.u_max, settle_s)
     table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), plant)

@@ -24,11 +24,14 @@ SENSOR_KINDS = ("ideal",)
 class SensorConfig:
     """kind: ``ideal`` (the heave itself, with the keys below); latency_s [s] >= 0: from the motion to the
     controller (MRU processing and bus, typically 0-0.3 s), a multiple of the plant sub-step; scale [-] > 0:
-    the reported over the true heave (an MRU is specified to 5 % of heave: 0.95-1.05)."""
+    the reported over the true heave (an MRU is specified to 5 % of heave: 0.95-1.05); rate_hz [Hz]: the
+    sensor's output rate, a whole multiple of the control rate (an MRU gives 10-100 Hz); null: the control
+    rate. A faster sensor feeds the estimator (``estimator``) every sample; the controller reads the latest."""
 
     kind: str = "ideal"
     latency_s: float = 0.0
     scale: float = 1.0
+    rate_hz: float | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in SENSOR_KINDS:
@@ -36,6 +39,21 @@ class SensorConfig:
         check_latency(self.latency_s, "sensor.latency_s")
         if not (is_number(self.scale) and math.isfinite(self.scale) and self.scale > 0):
             raise ValueError(f"sensor.scale must be a finite number > 0, got {self.scale!r}")
+        if self.rate_hz is not None and not (is_number(self.rate_hz) and math.isfinite(self.rate_hz)
+                                             and self.rate_hz > 0):
+            raise ValueError(f"sensor.rate_hz must be null or a finite number > 0 [Hz], got {self.rate_hz!r}")
+
+    def samples_per_step(self, dt: float) -> int:
+        """Sensor samples per control step dt [s]: rate_hz dt, a whole number >= 1 (1 when rate_hz is null)."""
+        if self.rate_hz is None:
+            return 1
+        n = round(self.rate_hz * dt)
+        if n < 1 or not math.isclose(n, self.rate_hz * dt, rel_tol=1e-9):
+            control = 1.0 / dt
+            raise ValueError(f"sensor.rate_hz = {self.rate_hz:g} Hz does not divide the control step {dt:g} s: "
+                             f"allowed are whole multiples of the control rate {control:g} Hz "
+                             f"({control:g}, {2 * control:g}, {3 * control:g}, ...)")
+        return n
 
     @property
     def is_ideal(self) -> bool:
