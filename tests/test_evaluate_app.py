@@ -70,6 +70,7 @@ def test_the_kalman_estimator_takes_the_high_noise_out_of_what_the_controller_se
         rows[estimator] = pd.read_csv(out / "metrics.csv").iloc[0]
     raw, kalman = rows["none"], rows["kalman"]
     assert (raw["estimator"], kalman["estimator"]) == ("none", "kalman")
+    assert (raw["controller"], kalman["controller"]) == ("feedforward", "feedforward+kalman")
     assert raw["snr_db"] == kalman["snr_db"]  # the same measurement
     assert "estimate_snr_db" not in raw and kalman["estimate_snr_db"] > kalman["snr_db"] + 20
     # measured (seed 0, 400 s): 77 % raw, 96 % behind the estimator

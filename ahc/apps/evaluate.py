@@ -212,7 +212,9 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         z_hat, zdot_hat = estimate_heave(estimator, measured.measured_z, measured.measured_zdot, dt / n, spectrum)
         exo = replace(exo, sensed_z=z_hat[:, ::n], sensed_zdot=zdot_hat[:, ::n], estimated=True)
     sig = signals(exo, controller.run(exo))
-    table = metrics_table(exo, sig, controller.name, scenario, plant, controller.u_max, settle_s)
+    # behind an estimator the controller is named apart (pd+kalman), so that tables never mix the two
+    name = controller.name if estimator.kind == "none" else f"{controller.name}+{estimator.kind}"
+    table = metrics_table(exo, sig, name, scenario, plant, controller.u_max, settle_s)
     table = with_oracle(table, exo, build_oracle(cfg.oracle, record_dt, controller.u_max, settle_s), plant)
     choices = choices or {}
     table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
@@ -223,7 +225,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     for column, value in plant_columns(plant_cfg, plant, sensor, actuator).items():
         table[column] = value
     return {
-        "metrics": table, "psd": psd_table(exo, sig, controller.name, scenario, settle_s),
+        "metrics": table, "psd": psd_table(exo, sig, name, scenario, settle_s),
         "traces": {label: {k: v[kept] for k, v in run.items()} for label, run in trace_dict(exo, sig).items()},
         "time_s": time_s[kept],
         "elapsed_s": time.perf_counter() - t0,
