@@ -123,20 +123,20 @@ class KalmanHeaveEstimator:
         ends = [*fits, k]
         out = np.empty((b, k, 2))
         c = self.model.c
+        prior_gain, _ = self.gain(self.model.prior_intensities())  # every row's until its first fit
         for row in range(b):
             y = np.ascontiguousarray(np.stack([z[row], zdot[row]], axis=-1))
             x = np.zeros(len(self.a))
-            q = self.model.prior_intensities()
             for k0, k1 in zip(starts, ends):
+                gain = prior_gain
                 if k0 > 0:
                     lo = max(0, k0 - round(self.cfg.fit_window_s / self.dt))
                     q = self.model.fit_intensities(z[row, lo:k0 + 1][::-self.fit_stride][::-1],
                                                    self.dt * self.fit_stride)
-                gain, _ = self.gain(q)
+                    gain, _ = self.gain(q)
                 f = (np.eye(len(self.a)) - gain @ c) @ self.a
                 lam, vec, inv, weight = _modes(f)
                 m = inv @ x
                 _modal_filter(lam, inv @ gain, weight * (self.model.signal @ vec), m, y, out[row], k0, k1)
-                x = (vec * weight) @ m
-                x = x.real
+                x = ((vec * weight) @ m).real
         return out[..., 0], out[..., 1]
