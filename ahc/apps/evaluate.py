@@ -136,12 +136,14 @@ def _sensor_samples(exo: Exogenous, sensor: SensorConfig, synthesize, resynthesi
 
 
 def plant_columns(plant: PlantConfig, params: WinchParams, sensor: SensorConfig,
-                  actuator: ActuatorConfig) -> dict:
-    """metrics.csv's record of the simulated plant and the delays (SI units)."""
+                  actuator: ActuatorConfig, dt: float) -> dict:
+    """metrics.csv's record of the simulated plant, the sensor and the delays (SI units); dt [s]: the control
+    step, whose rate a sensor without its own rate_hz outputs at."""
     return {
         "plant": plant.name, "payload_kg": params.m, "K_oil_pa": params.K_oil, "T_w_s": params.T_w,
         "leakage_m3_s_pa": params.k_1p + params.k_1m, "sensor_latency_s": sensor.latency_s,
-        "sensor_scale": sensor.scale, "sensor_rate_hz": sensor.rate_hz, "actuator_latency_s": actuator.latency_s,
+        "sensor_scale": sensor.scale, "sensor_rate_hz": sensor.samples_per_step(dt) / dt,
+        "actuator_latency_s": actuator.latency_s,
     }
 
 
@@ -222,7 +224,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     table["estimator"] = estimator.kind
     if "perturbation" in choices:  # a point of the robustness grid (conf/robustness.yaml)
         table.insert(6, "perturbation", choices["perturbation"])
-    for column, value in plant_columns(plant_cfg, plant, sensor, actuator).items():
+    for column, value in plant_columns(plant_cfg, plant, sensor, actuator, dt).items():
         table[column] = value
     return {
         "metrics": table, "psd": psd_table(exo, sig, name, scenario, settle_s),
