@@ -15,8 +15,8 @@ def _positive(value: Any) -> bool:
     return is_number(value) and math.isfinite(value) and value > 0
 
 
-def _order(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+def _order(value: Any, least: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= least
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ class EstimatorConfig:
             value = getattr(self, f.name)
             if f.name in ("modes", "rolloff_order", "noise_order", "order"):
                 least = 2 if f.name == "rolloff_order" else 1  # the rate is read off the low-pass's state
-                if not (_order(value) and value >= least):
+                if not _order(value, least):
                     raise ValueError(f"estimator.{f.name} must be an integer >= {least}, got {value!r}")
             elif f.name == "noise_density":
                 if value is not None and not (is_number(value) and math.isfinite(value) and value >= 0):

@@ -83,9 +83,8 @@ class KalmanHeaveEstimator:
                  noise_band: tuple[float, float] | None = None) -> None:
         self.cfg, self.dt = cfg, float(dt)
         self.model = model = WaveModel.build(cfg, noise_density, noise_band)
-        self.a, noise_qd = van_loan(model.ac, model.noise_gq, dt)
+        self.a, self.noise_qd = van_loan(model.ac, model.noise_gq, dt)
         self.mode_qd = np.stack([van_loan(model.ac, np.outer(g, g), dt)[1] for g in model.mode_input])
-        self.noise_qd = noise_qd
         floor = WHITE_FLOOR * noise_density * np.pi / dt if noise_density > 0 else WHITE_FLOOR_ABS
         self.r = floor * np.eye(2)
         stride = max(1, int(FIT_STEP_S / dt + 1e-9))

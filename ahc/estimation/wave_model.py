@@ -20,9 +20,16 @@ from scipy.linalg import block_diag
 from ahc.estimation.config import EstimatorConfig
 
 
-def _butter_ss(order: int, omega: float, btype: str) -> tuple[np.ndarray, ...]:
-    """(A, B, C, D) of an analog Butterworth filter at omega [rad/s]."""
-    return signal.tf2ss(*signal.butter(order, omega, btype, analog=True))
+def _rolloff(cfg: EstimatorConfig) -> tuple[np.ndarray, np.ndarray]:
+    """(num, den) of the wave model's analog Butterworth low-pass of rolloff_order at omega_max."""
+    return signal.butter(cfg.rolloff_order, cfg.omega_max, "lowpass", analog=True)
+
+
+def _noise_shape(order: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """(num, den) of the noise's shaping filter: an analog Butterworth high-pass of ``order`` at lo [rad/s]
+    times a first-order low-pass at hi [rad/s] (strictly proper)."""
+    num, den = signal.butter(order, lo, "highpass", analog=True)
+    return np.polymul(num, [hi]), np.polymul(den, [1.0, hi])
 
 
 @dataclass(frozen=True)
@@ -51,7 +58,7 @@ class WaveModel:
         for i, w in enumerate(omegas):
             osc[2 * i, 2 * i + 1] = 1.0
             osc[2 * i + 1, 2 * i], osc[2 * i + 1, 2 * i + 1] = -w * w, -2 * cfg.damping * w
-        af, bf, cf, _ = _butter_ss(cfg.rolloff_order, cfg.omega_max, "lowpass")
+        af, bf, cf, _ = signal.tf2ss(*_rolloff(cfg))
         n_sig = n_osc + len(af)
         a_sig = np.zeros((n_sig, n_sig))
         a_sig[:n_osc, :n_osc], a_sig[n_osc:, n_osc:] = osc, af
@@ -63,8 +70,7 @@ class WaveModel:
             if noise_band is None:
                 raise ValueError("a noise density needs its band: estimator.noise_band = [lo, hi] rad/s")
             lo, hi = noise_band
-            num, den = signal.butter(cfg.noise_order, lo, "highpass", analog=True)
-            an, bn, cn, dn = signal.tf2ss(np.polymul(num, [hi]), np.polymul(den, [1.0, hi]))
+            an, bn, cn, dn = signal.tf2ss(*_noise_shape(cfg.noise_order, lo, hi))
             if abs(dn).max() > 0:
                 raise AssertionError("the noise model must be strictly proper")
             for _ in range(2):  # on the heave, on its rate
@@ -89,7 +95,7 @@ class WaveModel:
         """(len(omega), modes): each mode's one-sided heave density per unit intensity [m^2 s/rad]."""
         omega = np.asarray(omega, dtype=np.float64)
         cfg = self.cfg
-        _, lowpass = signal.freqs(*signal.butter(cfg.rolloff_order, cfg.omega_max, "lowpass", analog=True), omega)
+        _, lowpass = signal.freqs(*_rolloff(cfg), omega)
         osc = 1.0 / ((self.omegas**2 - omega[:, None] ** 2) + 2j * cfg.damping * self.omegas * omega[:, None])
         return np.abs(lowpass[:, None] * osc) ** 2 / np.pi
 
@@ -99,8 +105,7 @@ class WaveModel:
         if self.noise_density == 0:
             return np.zeros_like(omega)
         lo, hi = self.noise_band
-        num, den = signal.butter(self.cfg.noise_order, lo, "highpass", analog=True)
-        _, h = signal.freqs(np.polymul(num, [hi]), np.polymul(den, [1.0, hi]), omega)
+        _, h = signal.freqs(*_noise_shape(self.cfg.noise_order, lo, hi), omega)
         return self.noise_density * np.abs(h) ** 2
 
     def prior_intensities(self) -> np.ndarray:
