@@ -7,6 +7,8 @@ sub-steps each) through the TorchRL ``EnvBase.step`` API with uniform random act
 [-u_max, u_max]; heave windows come from a pool of synthetic moderate-sea records (the training
 setting), so resets are cheap and excluded from the timed loop; the env computes its steps with
 its default kernel (numba on CPU), and the B = 8192 figure is repeated with env.kernel=torch.
+The training setting (B = 8, one 3000-step episode with the paper's high noise on the heave channels) is
+timed raw and behind the Kalman estimator's transform (`ahc-train estimator=kalman`; its fits included).
 The baseline steps the same winch over 0.1 s with scipy.integrate.solve_ivp (RK45, default
 tolerances) per step, as the paper's code does. The last line is
 speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
@@ -21,16 +23,30 @@ import numpy as np
 import torch
 from scipy.integrate import solve_ivp
 
+from torchrl.envs import TransformedEnv
+
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.heave_estimate import KalmanHeaveObservation
+from ahc.estimation import EstimatorConfig, KalmanHeaveEstimator
 from ahc.ocean.rao import load_rao
 from ahc.ocean.ship_motion import WinchHeaveModel
 from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.signals import PAPER_NOISE, BandLimitedSignal
 from ahc.winch import WinchParams
 from ahc.winch.model import continuous_matrices
 
 
-def env_steps_per_s(batch: int, steps: int, heave: RecordedHeave, kernel: str = "auto") -> float:
-    env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel), batch_size=batch, seed=0)
+def env_steps_per_s(batch: int, steps: int, heave: RecordedHeave, kernel: str = "auto",
+                    estimator: EstimatorConfig | None = None) -> float:
+    """With ``estimator``: the high noise on the heave channels, through the estimator's transform."""
+    if estimator is None:
+        env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel), batch_size=batch, seed=0)
+    else:
+        noise = PAPER_NOISE["high"]
+        env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel, noise_on="heave"), batch_size=batch, seed=0,
+                                   noise=BandLimitedSignal(noise, 0.1, 2, "noise"))
+        kalman = KalmanHeaveEstimator(estimator, 0.1, noise.density, (noise.omega_min, noise.omega_max))
+        env = TransformedEnv(env, KalmanHeaveObservation(kalman, env.config.episode_steps))
     td = env.reset()
     gen = torch.Generator().manual_seed(0)
     u_max = env.config.u_max
@@ -76,6 +92,11 @@ def main() -> None:
     b = args.batches[-1]
     torch_rate = env_steps_per_s(b, args.steps, heave, kernel="torch")
     print(f"B={b:5d}, env.kernel=torch: {torch_rate:,.0f} env steps/s ({torch_rate / baseline:,.1f} x solve_ivp)")
+    episode = EnvConfig().episode_steps
+    for estimator in (None, EstimatorConfig(kind="kalman")):
+        r = env_steps_per_s(8, episode - 10, heave, estimator=estimator)
+        print(f"B=    8, {episode} steps, high noise on the heave, {'estimator=kalman' if estimator else 'raw':16s}: "
+              f"{r:,.0f} env steps/s")
     print(f"speedup_vs_solve_ivp={rate / baseline:.0f}")
 
 

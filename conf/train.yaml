@@ -12,6 +12,7 @@ defaults:
   - env: paper
   - agent: ddpg
   - noise: none
+  - estimator: none     # kalman: the policy observes the heave through the Kalman filter (docs/estimation.md)
   - disturbance: none
   - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
   - train_seas: fixed   # all_seas: each training history draws its sea and heading (docs/training.md)

@@ -160,6 +160,20 @@ def test_noise_is_measured_only_and_disturbance_enters_the_third_state():
     torch.testing.assert_close(obs[..., 1] - state[..., 2], torch.full((1, 20), -0.02))
 
 
+@pytest.mark.parametrize("kernel", ["numba", "torch"])
+def test_noise_on_heave_moves_the_noise_to_the_motion_sensors_channels(kernel):
+    """env.noise_on = heave: the same noise on z_winch and zdot_winch; z_w and zdot_w are measured clean."""
+    noise = torch.zeros(1, 400, 2)
+    noise[..., 0], noise[..., 1] = 0.01, -0.02
+    env = _env(batch=1, seed=0, kernel=kernel, noise_on="heave", noise=RecordedSignal(noise, 0.1, False, "noise"))
+    td = env.rollout(20, policy=lambda td: td.set("action", torch.full((1, 1), 0.3)), break_when_any_done=False)
+    obs, state, heave = td["next", "observation"], td["next", "winch_state"], td["next", "heave"]
+    torch.testing.assert_close(obs[..., 0], state[..., 3])
+    torch.testing.assert_close(obs[..., 1], state[..., 2])
+    torch.testing.assert_close(obs[..., 2] - heave[..., 0], torch.full((1, 20), 0.01))
+    torch.testing.assert_close(obs[..., 3] - heave[..., 1], torch.full((1, 20), -0.02))
+
+
 def test_a_reference_shifts_the_observation_and_the_reward():
     from ahc.signals import OffsetProfile, OffsetReference
 
@@ -196,7 +210,8 @@ def test_actions_are_clipped_to_u_max_and_nan_is_refused():
     [({"u_max": 0.0}, "u_max"), ({"dt": -0.1}, "dt"), ({"dt": math.nan}, "dt"),
      ({"episode_steps": 0}, "episode_steps"), ({"initial_state": "random"}, "initial_state"),
      ({"heave_rate": "central"}, "heave_rate"), ({"kernel": "cython"}, "kernel"), ({"reward": "l1"}, "reward"),
-     ({"reward_scale": 0.0}, "reward_scale"), ({"reward_scale": math.inf}, "reward_scale")],
+     ({"reward_scale": 0.0}, "reward_scale"), ({"reward_scale": math.inf}, "reward_scale"),
+     ({"noise_on": "drum"}, "noise_on")],
 )
 def test_bad_config_names_the_key(kwargs, key):
     with pytest.raises(ValueError, match=f"env.{key}"):
@@ -212,9 +227,10 @@ def test_episode_longer_than_record_and_mismatched_dt_are_refused():
         HeaveCompensationEnv(RecordedHeave(z, zdot, 0.05), EnvConfig())
 
 
-@pytest.mark.parametrize("dtype,tol,reward", [(torch.float64, 1e-12, "paper"), (torch.float32, 1e-4, "paper"),
-                                               (torch.float64, 1e-12, "squared")])
-def test_the_compiled_step_equals_the_torch_step(dtype, tol, reward):
+@pytest.mark.parametrize("dtype,tol,reward,noise_on", [
+    (torch.float64, 1e-12, "paper", "winch"), (torch.float32, 1e-4, "paper", "winch"),
+    (torch.float64, 1e-12, "squared", "winch"), (torch.float64, 1e-12, "paper", "heave")])
+def test_the_compiled_step_equals_the_torch_step(dtype, tol, reward, noise_on):
     """env.kernel numba (the CPU default) against torch, with every source, a heave preview, the
     forward-difference rate, clipped actions and a partial reset (per-env clocks)."""
     from ahc.signals import OffsetProfile, OffsetReference
@@ -227,7 +243,8 @@ def test_the_compiled_step_equals_the_torch_step(dtype, tol, reward):
     actions = (torch.rand(60, 4, 1, generator=gen, dtype=dtype) * 2 - 1) * 15
 
     def run(kernel):
-        cfg = EnvConfig(episode_steps=80, kernel=kernel, heave_rate="forward_difference", reward=reward)
+        cfg = EnvConfig(episode_steps=80, kernel=kernel, heave_rate="forward_difference", reward=reward,
+                        noise_on=noise_on)
         env = HeaveCompensationEnv(RecordedHeave(z, zdot, 0.1, True, preview=ahead), cfg, batch_size=4,
                                    noise=noise, disturbance=dist, dtype=dtype, seed=2,
                                    reference=OffsetReference(OffsetProfile(0.3, 1.0, 1.0, 2.0), 0.1))

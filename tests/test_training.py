@@ -102,6 +102,36 @@ def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
     np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
 
 
+def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
+    """noise=high estimator=kalman: the env filters the heave online (its episodes of 30 s pass the first fit
+    at 20 s), the validation and the final histories go through the same estimator, policy.json records it,
+    and ahc-evaluate behind the same estimator reproduces the final numbers."""
+    out = tmp_path / "kalman"
+    proc = _train(out, "noise=high", "estimator=kalman", "train.total_frames=800", "train.eval_every=800")
+    assert proc.returncode == 0, proc.stderr
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["estimator"]["kind"] == "kalman" and meta["estimator"]["first_fit_s"] == 20.0
+    metrics = pd.read_csv(out / "metrics.csv")
+    assert (metrics["controller"] == "ddpg+kalman").all() and (metrics["estimator"] == "kalman").all()
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+                 f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1",
+                 "noise=high", "estimator=kalman")
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    assert (evaluated["controller"] == "ddpg+kalman").all()
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+
+
+@pytest.mark.parametrize("overrides, message", [
+    (["estimator=wiener"], "wiener and lowpass run in ahc-evaluate only"),
+    (["estimator=kalman", "+env.noise_on=winch"], "env.noise_on = 'winch' contradicts estimator=kalman"),
+    (["+env.noise_on=rope"], "env.noise_on must be one of"),
+])
+def test_training_refuses_an_estimator_it_cannot_train_behind(tmp_path, overrides, message):
+    proc = _train(tmp_path / "bad", *overrides)
+    assert proc.returncode != 0 and message in proc.stderr, proc.stderr
+
+
 def test_a_killed_run_resumes_to_the_same_counters(tmp_path):
     full = _train(tmp_path / "full")
     assert full.returncode == 0, full.stderr

@@ -27,7 +27,9 @@ from torchrl.envs import Compose, InitTracker, TransformedEnv
 from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.heave_estimate import KalmanHeaveObservation
 from ahc.envs.observation import history_transform
+from ahc.estimation.kalman import KalmanHeaveEstimator
 from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
 from ahc.runinfo import atomic_write_csv
@@ -115,11 +117,13 @@ class Trainer:
         validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
         resume_path: Path | None = None, run_config: dict | None = None, preview: PreviewConfig | None = None,
         settle_s: float = 0.0, tracking: LoggerConfig = LoggerConfig(), run_name: str | None = None,
+        estimator: KalmanHeaveEstimator | None = None,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
         self.pool, self.validation, self.out, self.seed = pool, validation, Path(out), seed
         self.scenario, self.noise, self.disturbance = scenario, noise, disturbance
+        self.estimator = estimator  # the env's observation goes through it (validation: estimated already)
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
@@ -146,9 +150,12 @@ class Trainer:
             self.pool, self.env_cfg, self.winch, batch_size=self.cfg.envs, noise=self.noise,
             disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames,
         )
-        if self.agent.config.history == 1:
-            return TransformedEnv(env, InitTracker())  # is_init: the OU noise restarts with each episode
-        return TransformedEnv(env, Compose(InitTracker(), history_transform(self.agent.config.history)))
+        transforms = [InitTracker()]  # is_init: the OU noise restarts with each episode
+        if self.estimator is not None:  # before the history: the frames stack the estimates
+            transforms.append(KalmanHeaveObservation(self.estimator, self.env_cfg.episode_steps))
+        if self.agent.config.history > 1:
+            transforms.append(history_transform(self.agent.config.history))
+        return TransformedEnv(env, Compose(*transforms) if len(transforms) > 1 else transforms[0])
 
     def evaluate(self) -> pd.DataFrame:
         """The deterministic policy on the held-out histories: one row per sea state and seed."""

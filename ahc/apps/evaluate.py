@@ -33,9 +33,9 @@ from ahc.agents.export import BUILTIN, load_policy
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
-    run_mpc, scored, sensor_error_rms, signals, stream_seeds, synthetic_heave, trace_dict, with_oracle,
+    run_mpc, scored, sensor_error_rms, signals, stream_seeds, synthetic_heave, trace_dict, with_estimate, with_oracle,
 )
-from ahc.estimation import EstimatorConfig, estimate_heave
+from ahc.estimation import EstimatorConfig
 from ahc.estimation.floor import HeaveSpectrum, noise_floor
 from ahc.estimation.kalman import WHITE_FLOOR
 from ahc.ocean.ship_motion import WinchHeaveModel
@@ -234,10 +234,7 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
         n = sensor.samples_per_step(dt)
         measured = exo if n == 1 else _sensor_samples(exo, sensor, synthesize, resynthesize, dt / n, record_dt,
                                                       noise)
-        spectrum = None if noise is None else noise.spectrum
-        z_hat, zdot_hat = estimate_heave(estimator, measured.measured_z, measured.measured_zdot, dt / n, spectrum,
-                                         sensor.mru_model)
-        exo = replace(exo, sensed_z=z_hat[:, ::n], sensed_zdot=zdot_hat[:, ::n], estimated=True)
+        exo = with_estimate(exo, estimator, None if noise is None else noise.spectrum, sensor.mru_model, measured)
     sig = signals(exo, controller.run(exo))
     # behind an MRU or an estimator the controller is named apart (pd+mru+kalman), so tables never mix them
     name = "+".join([controller.name, *[kind for kind, plain in ((sensor.kind, "ideal"), (estimator.kind, "none"))

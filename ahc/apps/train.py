@@ -5,6 +5,7 @@
     ahc-train agent=ddpg_paper_code                  # the paper's code's tau and critic
     ahc-train resume=runs/train/<date>/checkpoints   # continue a killed run
     ahc-train logger=tensorboard                     # or mlflow | wandb | none (default csv; docs/tracking.md)
+    ahc-train noise=high estimator=kalman            # the policy learns behind the heave estimator
     ahc-evaluate controller=policy controller.path=runs/train/<date>/policy
 """
 
@@ -31,8 +32,9 @@ from ahc.config import (
 )
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
-    Scenario, exogenous, metrics_table, run_actor, scored, signals, synthetic_heave, with_oracle,
+    Scenario, exogenous, metrics_table, run_actor, scored, signals, synthetic_heave, with_estimate, with_oracle,
 )
+from ahc.estimation import EstimatorConfig, KalmanHeaveEstimator, noise_model
 from ahc.evaluation.traces import write_learning_curve
 from ahc.ocean.sea_distribution import build_training_seas
 from ahc.runinfo import atomic_write_csv, write_run_record
@@ -41,6 +43,25 @@ from ahc.tracking import build_logger_config, close_logger, final_scalars, log_h
 
 def build_agent_config(node) -> AgentConfig:
     return build(AgentConfig, node, "agent")
+
+
+#: The estimators a policy can train behind (the env's transform, `ahc.envs.heave_estimate`).
+TRAINABLE_ESTIMATORS = ("none", "kalman")
+
+
+def build_training_estimator(node, env_node) -> tuple[EstimatorConfig, str]:
+    """(the ``estimator`` group, the env's noise_on it implies): behind an estimator the noise is the motion
+    sensor's, on the heave it reads (noise_on: heave); without one, the paper's placement (winch)."""
+    estimator = build(EstimatorConfig, node if node is not None else {}, "estimator")
+    if estimator.kind not in TRAINABLE_ESTIMATORS:
+        raise ValueError(f"estimator={estimator.kind}: ahc-train trains behind {TRAINABLE_ESTIMATORS} (the env "
+                         "runs the Kalman filter online); wiener and lowpass run in ahc-evaluate only")
+    implied = "heave" if estimator.kind != "none" else "winch"
+    asked = env_node.get("noise_on") if env_node is not None else None
+    if asked is not None and asked != implied:
+        raise ValueError(f"env.noise_on = {asked!r} contradicts estimator={estimator.kind}, which puts the "
+                         f"noise on the {implied!r} channels; leave env.noise_on out")
+    return estimator, implied
 
 
 def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
@@ -52,6 +73,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     torch.manual_seed(int(cfg.seed))
     np.random.seed(int(cfg.seed))
     winch, env_cfg = build_winch(cfg.winch), build_env_config(cfg.env)
+    estimator, noise_on = build_training_estimator(cfg.get("estimator"), cfg.env)
+    env_cfg = dataclasses.replace(env_cfg, noise_on=noise_on)
     agent_cfg, train_cfg = build_agent_config(cfg.agent), build(TrainConfig, cfg.train, "train")
     waves = to_dict(cfg.waves)
     seas = build_sea_states(cfg.sea_state)
@@ -71,9 +94,10 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         parts = [synthetic_heave({name: dataclasses.replace(m, heading_deg=h) for name, m in models.items()},
                                  seeds, float(node.duration), env_cfg.dt, env_cfg.dt) for h in headings]
         runs = [h for h in headings for _ in parts[0][0]]
-        return exogenous(sum((p[0] for p in parts), ()), sum((p[1] for p in parts), ()),
-                         np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
-                         env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
+        exo = exogenous(sum((p[0] for p in parts), ()), sum((p[1] for p in parts), ()),
+                        np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
+                        env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
+        return with_estimate(exo, estimator, spectra[0])
 
     preview = build_preview(cfg.get("preview"))
     settle_s = cfg.get("settle_s", 0.0)  # a run recorded before the key scored whole histories
@@ -89,12 +113,14 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
-            "preview": preview.to_dict(), "observation": layout.to_dict()}
+            "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator)}
+    online = None if estimator.kind == "none" else KalmanHeaveEstimator(
+        estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
-        tracking=tracking, run_name=run_name(out),
+        tracking=tracking, run_name=run_name(out), estimator=online,
     )
     failed = True
     try:
@@ -108,12 +134,14 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         exo = held_out(cfg.final, "final")
         rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
                             drive=env_cfg.observe_drive, history=agent_cfg.history)
-        table = metrics_table(exo, signals(exo, rollout), agent_cfg.kind, Scenario(), winch, env_cfg.u_max, settle_s)
+        name = agent_cfg.kind if estimator.kind == "none" else f"{agent_cfg.kind}+{estimator.kind}"  # as ahc-evaluate
+        table = metrics_table(exo, signals(exo, rollout), name, Scenario(), winch, env_cfg.u_max, settle_s)
         table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
         choices = choices or {}
         table.insert(4, "noise", choices.get("noise", str(cfg.noise.kind)))
         table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
         table.insert(6, "frames", state.best_frames)
+        table["estimator"] = estimator.kind
         atomic_write_csv(out / "metrics.csv", table)
         if tracking.log_final:
             log_scalars(trainer.logger, final_scalars(table), step=state.frames)

@@ -2,8 +2,9 @@
 
 Time alignment: the observation at step k is what sensors measure at t_k = k dt,
 [z_w(t_k), zdot_w(t_k), z_winch(t_k), zdot_winch(t_k)] (eq. 24), with measurement noise on the
-first two. The action u_p,k is held over [t_k, t_{k+1}) and the reward of the transition (eq. 26)
-is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced
+first two (``env.noise_on: heave``: on the last two, the motion sensor's, which an estimator in front of
+the policy reads; `ahc.envs.heave_estimate`). The action u_p,k is held over [t_k, t_{k+1}) and the reward
+of the transition (eq. 26) is computed from the true compensated motion z_w(t_{k+1}) + z_winch(t_{k+1}) it produced
 (``env.reward``: eq. 26, or the squared error scaled by ``env.reward_scale``).
 With a reference (a commanded payload offset r(t), e.g. offset tracking) the observation carries
 z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, and the reward is
@@ -32,6 +33,7 @@ from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 INITIAL_STATES = ("paper", "zero", "equilibrium")
 HEAVE_RATES = ("analytic", "forward_difference")
 KERNELS = ("auto", "numba", "torch")
+NOISE_CHANNELS = ("winch", "heave")
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,9 @@ class EnvConfig:
     measures) or 'relative' (-(e / sigma_z)^2 within sigma_z, linear beyond; sigma_z the RMS heave of
     the env's episode history: the episode mean is -(1 - compensation)^2 in every sea); reward_scale
     [m]: the squared reward's scale; observe_drive: append the drive's swash angle and rope speed
-    against their limits to the observation (`ahc.envs.observation`).
+    against their limits to the observation (`ahc.envs.observation`); noise_on: which measurements the
+    ``noise`` source's two channels are added to, 'winch' (z_w and zdot_w, the paper's placement) or 'heave'
+    (z_winch and zdot_winch: the motion sensor's noise, as ahc-evaluate reads it behind an estimator).
     """
 
     dt: float = 0.1
@@ -64,6 +68,7 @@ class EnvConfig:
     reward: str = "paper"
     reward_scale: float = 0.05
     observe_drive: bool = False
+    noise_on: str = "winch"
 
     def __post_init__(self) -> None:
         for key in ("dt", "u_max", "reward_scale"):
@@ -84,6 +89,8 @@ class EnvConfig:
             raise ValueError(f"env.kernel must be one of {KERNELS}, got {self.kernel!r}")
         if self.reward not in REWARDS:
             raise ValueError(f"env.reward must be one of {REWARDS}, got {self.reward!r}")
+        if self.noise_on not in NOISE_CHANNELS:
+            raise ValueError(f"env.noise_on must be one of {NOISE_CHANNELS}, got {self.noise_on!r}")
         if not isinstance(self.observe_drive, bool):
             raise ValueError(f"env.observe_drive must be true or false, got {self.observe_drive!r}")
 
@@ -276,10 +283,13 @@ class HeaveCompensationEnv(EnvBase):
         x_out, obs = torch.empty(4, b, dtype=f), torch.empty(4 + self.n_preview, b, dtype=f)
         reward = torch.empty(b, 1, dtype=f)
         held_d = none if d is None else d.numpy()  # read before the clocks advanced: held over the step
+        on_heave = self._noise is not None and self.config.noise_on == "heave"
         kernel(x.T.contiguous().numpy(), u.contiguous().numpy(), pg, w_x, w_p, w_d, c, lim, u_max, held_d,
-               heave.numpy(), ahead, now(self._noise), none if self._ref is None else ref.numpy(),
-               now(self._preview), dt, threshold, slopes, offsets, reward_scale, x_out.numpy(), obs.numpy(),
-               reward.view(-1).numpy())
+               heave.numpy(), ahead, none if on_heave else now(self._noise),
+               none if self._ref is None else ref.numpy(), now(self._preview), dt, threshold, slopes, offsets,
+               reward_scale, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
+        if on_heave:  # the kernel put none on z_w, zdot_w: the motion sensor's noise on the heave channels
+            obs[2:4] += self._history(self._noise)
         self._now.x = x_out.T
         if self.config.reward == "relative":  # the kernel's squared reward at scale 1, divided per env
             reward = relative_reward(reward / self._sigma[:, None].square())
@@ -356,13 +366,17 @@ class HeaveCompensationEnv(EnvBase):
         else:
             rate_obs = heave[1]
         z_w, zdot_w = self._now.x[:, 3], self._now.x[:, 2]
+        z_heave = heave[0]
         if self._noise is not None:
             noise = self._history(self._noise)
-            z_w, zdot_w = z_w + noise[0], zdot_w + noise[1]
+            if self.config.noise_on == "heave":
+                z_heave, rate_obs = z_heave + noise[0], rate_obs + noise[1]
+            else:
+                z_w, zdot_w = z_w + noise[0], zdot_w + noise[1]
         ref = self._no_ref if self._ref is None else self._history(self._ref)
         if self._ref is not None:
             z_w, zdot_w = z_w - ref[0], zdot_w - ref[1]
-        measured = torch.stack([z_w, zdot_w, heave[0], rate_obs])
+        measured = torch.stack([z_w, zdot_w, z_heave, rate_obs])
         if self._preview is not None:
             measured = torch.cat([measured, self._history(self._preview)])
         if self.config.observe_drive:

@@ -19,7 +19,7 @@ import hashlib
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -28,12 +28,14 @@ import torch
 from ahc.controllers.law import LinearLaw
 from ahc.controllers.mpc import ModelPredictiveController
 from ahc.envs.observation import ObservationLayout
+from ahc.estimation import EstimatorConfig, estimate_heave
 from ahc.envs.reward import compensation_reward
 from ahc.evaluation import metrics
 from ahc.evaluation.fast_loop import run_linear_law
 from ahc.ocean.ship_motion import WinchHeaveModel
 from ahc.optimal.oracle import OracleConfig, oracle_rollout, settle_steps
 from ahc.prediction.preview import PreviewConfig
+from ahc.sensor.mru import MruModel
 from ahc.signals import FlatSpectrum, OffsetProfile, band_limited
 from ahc.winch import WinchParams
 
@@ -329,25 +331,28 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
 def run_policy(
     policy, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1, u_max: float = 10.0,
     transform=None, dtype: torch.dtype = torch.float64, preview: PreviewConfig | None = None,
-    drive: bool = False,
+    drive: bool = False, estimator=None,
 ) -> Rollout:
     """The closed loop of any TorchRL policy through `HeaveCompensationEnv` at exo.dt, from rest.
 
     transform: an env transform the policy needs (e.g. `controller_primer`, or
     `ahc.envs.observation.history_transform` for a policy with history). Slower than `run_law`
     (the env's per-step overhead, docs/benchmarks.md) but it runs whatever acts on the env's keys.
-    preview: the heave preview appended to the observation (as `run_actor`); drive: the drive's signals too.
+    preview: the heave preview appended to the observation (as `run_actor`); drive: the drive's signals too;
+    estimator: a `KalmanHeaveEstimator` the env's observation goes through (`ahc.envs.heave_estimate`, as
+    ahc-train trains behind it), the noise then on the heave channels (run_actor behind `with_estimate`).
     """
-    from torchrl.envs import TransformedEnv
+    from torchrl.envs import Compose, TransformedEnv
 
     from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave, RecordedSignal
+    from ahc.envs.heave_estimate import KalmanHeaveObservation
 
     if exo.sensed_z is not None or exo.sensed_zdot is not None:
         raise ValueError("run_policy runs the env, which observes the heave itself: a sensor delay or scale, "
                          "or an estimator, needs run_actor or run_law")
     b, k = exo.z.shape
     cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero",
-                    observe_drive=drive)
+                    observe_drive=drive, noise_on="winch" if estimator is None else "heave")
 
     def record(x, name):
         return None if x is None else RecordedSignal(torch.as_tensor(x), exo.dt, random_window=False, name=name)
@@ -361,8 +366,10 @@ def run_policy(
         batch_size=b, noise=record(exo.noise, "noise"), disturbance=record(exo.disturbance, "disturbance"),
         reference=record(exo.reference, "reference"), dtype=dtype, seed=0,
     )
-    if transform is not None:
-        env = TransformedEnv(env, transform)
+    transforms = [] if estimator is None else [KalmanHeaveObservation(estimator, k - 1)]
+    transforms += [] if transform is None else [transform]
+    if transforms:
+        env = TransformedEnv(env, transforms[0] if len(transforms) == 1 else Compose(*transforms))
     with torch.no_grad():
         td = env.rollout(k - 1, policy, break_when_any_done=False)
     states = torch.cat([td["winch_state"], td["next", "winch_state"][:, -1:]], dim=1)
@@ -445,6 +452,20 @@ def sensor_error_rms(exo: Exogenous, settle_s: float = 0.0) -> np.ndarray:
     Call it before an estimator replaces what the controller sees."""
     keep = scored(settle_s, exo.dt * exo.stride, exo.z[:, ::exo.stride].shape[1])
     return metrics.rms((exo.seen_z - exo.z)[:, ::exo.stride][:, keep])
+
+
+def with_estimate(exo: Exogenous, estimator: EstimatorConfig, noise: FlatSpectrum | None = None,
+                  mru: MruModel | None = None, measured: Exogenous | None = None) -> Exogenous:
+    """exo with the controller told the ``estimator``'s heave and rate (`ahc.estimation.estimate_heave`) from
+    the sensor's samples, read at each control step: ``measured``'s (the same runs at a whole fraction of
+    exo's step: a faster sensor) or exo's own; noise: the noise group's spectrum; mru: the MRU's data sheet.
+    ``kind: none``: exo as it is."""
+    if estimator.kind == "none":
+        return exo
+    measured = exo if measured is None else measured
+    n = check_stride(exo.dt, measured.dt)
+    z_hat, zdot_hat = estimate_heave(estimator, measured.measured_z, measured.measured_zdot, measured.dt, noise, mru)
+    return replace(exo, sensed_z=z_hat[:, ::n], sensed_zdot=zdot_hat[:, ::n], estimated=True)
 
 
 #: The bounds computed in this process, by the sha256 of their inputs: the jobs of a sweep (Hydra runs
