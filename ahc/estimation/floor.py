@@ -8,7 +8,8 @@ signals, has the error variance
 
     e^2 = R_z(0) - r^T R^-1 r,
 
-R the measurements' covariance and r their covariance with z(t), from the spectra:
+R the measurements' covariance (block Toeplitz: solved by block Levinson, `ahc.estimation.toeplitz`) and r
+their covariance with z(t), from the spectra:
 R_z(tau) = int S_z cos(omega tau) d omega, E[z(t) zdot(t + tau)] = -int S_z omega sin(omega tau) d omega,
 E[zdot zdot] = int S_z omega^2 cos, R_n(tau) = S0 (sin(hi tau) - sin(lo tau)) / tau. A longer memory or a
 finer step can only lower e^2; `noise_floor` reports it where doubling the memory and then halving the
@@ -29,8 +30,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
+from scipy import signal
 
+from ahc.estimation.toeplitz import solve_block_toeplitz
 from ahc.ocean.ship_motion import WinchHeaveModel
 from ahc.signals import FlatSpectrum
 
@@ -57,13 +59,16 @@ class HeaveSpectrum:
         return float(np.trapezoid(self.density, self.omega))
 
     def covariances(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(E[z z(+tau)], E[z zdot(+tau)], E[zdot zdot(+tau)]) at lags tau [s] (trapezoidal in omega)."""
+        """(E[z z(+tau)], E[z zdot(+tau)], E[zdot zdot(+tau)]) at lags tau [s] (trapezoidal in omega); on a
+        uniform omega grid and evenly spaced lags as one chirp z-transform (the same sums)."""
         w = self.omega
         weight = np.zeros_like(w)  # the trapezoid's weights, times the density
         weight[1:] += 0.5 * np.diff(w)
         weight[:-1] += 0.5 * np.diff(w)
         weight *= self.density
         tau = np.asarray(tau, dtype=np.float64)
+        if _uniform(w) and tau.ndim == 1 and tau.size > 1 and _uniform(tau):
+            return _chirp_covariances(w, weight, tau)
         out = np.empty((3, tau.size))
         for start in range(0, tau.size, 256):  # in blocks of lags: (256, len(omega)) at a time
             phase = np.outer(tau[start:start + 256], w)
@@ -72,6 +77,23 @@ class HeaveSpectrum:
             out[1, start:start + 256] = -(np.sin(phase) @ (weight * w))
             out[2, start:start + 256] = c @ (weight * w * w)
         return out[0], out[1], out[2]
+
+
+def _uniform(x: np.ndarray) -> bool:
+    """Evenly spaced, to rounding."""
+    d = np.diff(x)
+    return x.size > 1 and bool(np.all(np.abs(d - d[0]) <= 1e-9 * abs(d[0])))
+
+
+def _chirp_covariances(w: np.ndarray, weight: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, ...]:
+    """`HeaveSpectrum.covariances`' sums sum_m weight_m omega_m^p exp(i omega_m tau_j), omega_m = w0 + m dw
+    and tau_j = t0 + j dtau, as exp(i w0 tau_j) sum_m [weight_m omega_m^p exp(i m dw t0)] e^(i m j dw dtau):
+    a chirp z-transform (`scipy.signal.czt`) in O((M + J) log) instead of O(M J)."""
+    w0, dw, t0, dtau = w[0], w[1] - w[0], tau[0], tau[1] - tau[0]
+    rot = np.exp(1j * np.arange(w.size) * dw * t0)
+    x = np.stack([weight, weight * w, weight * w * w]) * rot
+    sums = signal.czt(x, m=tau.size, w=np.exp(1j * dw * dtau), a=1.0, axis=-1) * np.exp(1j * w0 * tau)
+    return sums[0].real, -sums[1].imag, sums[2].real
 
 
 def _band_covariance(noise: FlatSpectrum, tau: np.ndarray) -> np.ndarray:
@@ -92,19 +114,18 @@ def wiener_weights(heave: HeaveSpectrum, noise: FlatSpectrum, dt: float, memory_
     lags = np.arange(n) * dt
     rzz, rzd, rdd = heave.covariances(lags)  # at lags >= 0: R_z, R_dd are even, R_zd odd
     rn = _band_covariance(noise, lags) + np.where(lags == 0, white * math.pi / dt, 0.0)
-    diff = np.arange(n)[:, None] - np.arange(n)[None, :]  # (i - j) dt: sample i is the earlier
-    lag, sign = np.abs(diff), np.sign(diff)
-    r11 = scale**2 * rzz[lag] + rn[lag]
-    r12 = scale**2 * sign * rzd[lag]  # E[z_i zdot_j] = R_zd(t_j - t_i) = R_zd((i - j) dt)
-    r22 = scale**2 * rdd[lag] + rn[lag]
-    big = np.block([[r11, r12], [r12.T, r22]])
+    # block (i, j) of the measurements' covariance is G(i - j), sample i the earlier: G(d) = [[R_z + R_n,
+    # R_zd], [-R_zd, R_dd + R_n]] at d dt >= 0 (E[z_i zdot_j] = R_zd((i - j) dt)), G(-d) = G(d)^T
+    g = np.empty((n, 2, 2))
+    g[:, 0, 0], g[:, 0, 1] = scale**2 * rzz + rn, scale**2 * rzd
+    g[:, 1, 0], g[:, 1, 1] = -scale**2 * rzd, scale**2 * rdd + rn
     # s = latency + j dt: E[z(t) y1_j] = scale R_z(s), E[z(t) y2_j] = scale R_zd(-s) = -scale R_zd(s);
     # E[zdot(t) y1_j] = scale R_zd(s), E[zdot(t) y2_j] = scale R_dd(s)
     target_zz, target_zd, target_dd = (rzz, rzd, rdd) if latency_s == 0 else heave.covariances(latency_s + lags)
-    r_z = scale * np.concatenate([target_zz, -target_zd])
-    r_zdot = scale * np.concatenate([target_zd, target_dd])
-    factor = linalg.cho_factor(big)
-    w_z, w_zdot = linalg.cho_solve(factor, r_z), linalg.cho_solve(factor, r_zdot)
+    rhs = scale * np.stack([np.stack([target_zz, -target_zd], 1), np.stack([target_zd, target_dd], 1)], -1)
+    x = solve_block_toeplitz(g, rhs)  # (n, channel, target)
+    w_z, w_zdot = x[:, :, 0].T.reshape(-1), x[:, :, 1].T.reshape(-1)  # [channel 1's n, channel 2's n]
+    r_z = rhs[:, :, 0].T.reshape(-1)
     return w_z, w_zdot, float(heave.variance() - r_z @ w_z)
 
 

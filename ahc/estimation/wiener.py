@@ -6,7 +6,7 @@ density of the measured heave on the latest fit_window_s less the noise's flat b
 from the band's lower edge up (the waves lie below the noise). Before the first fit it is the wave model's
 prior (`WaveModel.prior_intensities`). The weights are `ahc.estimation.floor.wiener_weights` over
 memory_s of samples tap_step_s apart (a whole number of sensor samples), on the noise plus the Kalman
-filter's white floor (`WHITE_FLOOR` of its density), and run as FIR filters on both channels: the
+filter's white floor (`WHITE_FLOOR` of its density), and run as FIR filters on both channels (FFT): the
 estimate at t_k uses the samples up to t_k only (before t = 0 the measurement counts as 0).
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
+from scipy import fft, signal
 
 from ahc.estimation.config import EstimatorConfig
 from ahc.estimation.floor import HeaveSpectrum, wiener_weights
@@ -78,10 +78,16 @@ class WienerHeaveEstimator:
                     past = z[row, max(0, k0 - window):k0 + 1][::-self.fit_stride][::-1]
                     taps = self.weights(self.spectrum(past, self.dt * self.fit_stride))
                 lo = max(0, k0 - (taps[0].shape[1] - 1) * self.taps)  # the samples the span's first output needs
-                for target, w in enumerate(taps):
-                    for channel in range(2):
-                        kernel = np.zeros((w.shape[1] - 1) * self.taps + 1)
-                        kernel[::self.taps] = w[channel]
-                        full = signal.oaconvolve(y[channel][lo:k1], kernel)[: k1 - lo]
-                        out[target, row, k0:k1] += full[k0 - lo:]
+                kernels = np.zeros((2, 2, (taps[0].shape[1] - 1) * self.taps + 1))
+                kernels[..., ::self.taps] = np.stack(taps)
+                out[:, row, k0:k1] = _fir(np.stack([y[0][lo:k1], y[1][lo:k1]]), kernels)[:, k0 - lo:]
         return out[0], out[1]
+
+
+def _fir(y: np.ndarray, kernels: np.ndarray) -> np.ndarray:
+    """(2, n): output t = sum over channels c of kernels[t, c] convolved with y[c] ((2, n), causal, the first
+    n samples), by one FFT of each channel and each output (the four filters share them)."""
+    n = y.shape[1]
+    nfft = fft.next_fast_len(n + kernels.shape[-1] - 1, real=True)
+    spectrum = np.einsum("tcf,cf->tf", fft.rfft(kernels, nfft), fft.rfft(y, nfft))
+    return fft.irfft(spectrum, nfft)[:, :n]
