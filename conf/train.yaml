@@ -12,10 +12,13 @@ defaults:
   - env: paper
   - agent: ddpg
   - noise: none
+  - sensor: ideal        # sensor.latency_s, sensor.scale: the heave the policy observes, late and scaled
+  - actuator: ideal      # actuator.latency_s: its commands reach the swash late (docs/robustness.md)
   - estimator: none     # kalman: the policy observes the heave through the Kalman filter (docs/estimation.md)
   - disturbance: none
   - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
   - train_seas: fixed   # all_seas: each training history draws its sea and heading (docs/training.md)
+  - train_plant: fixed  # robust: each episode draws its payload, oil, swash and delays (docs/robustness.md)
   - logger: csv         # the scalars' tracker: csv (<run>/logs) | tensorboard | mlflow | wandb | none
   - _self_
 

@@ -235,3 +235,40 @@ def test_pool_scale_multiplies_each_training_history_by_its_own_gain():
     for bad in ([2.0, 1.0], [0.0, 1.0], [1.0], [1.0, float("inf")]):
         with pytest.raises(ValueError, match=r"train.pool_scale must be \[lo, hi\] with 0 < lo <= hi"):
             TrainConfig(pool_scale=bad)
+
+
+def test_training_with_the_sensor_and_the_drive_late_is_evaluated_with_them(tmp_path):
+    """sensor.latency_s=0.1 (a step), sensor.scale=0.95 and actuator.latency_s=0.05 (five sub-steps): the env
+    trains with them, policy.json and metrics.csv record them, and ahc-evaluate with the same keys reproduces
+    the final numbers (its own exact sensed seas, the same as ahc-train's held-out ones)."""
+    out = tmp_path / "late"
+    keys = ["sensor.latency_s=0.1", "sensor.scale=0.95", "actuator.latency_s=0.05"]
+    proc = _train(out, *keys, "train.total_frames=800", "train.eval_every=800")
+    assert proc.returncode == 0, proc.stderr
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["sensor"] == {"latency_s": 0.1, "scale": 0.95} and meta["actuator"] == {"latency_s": 0.05}
+    metrics = pd.read_csv(out / "metrics.csv")
+    assert (metrics[["sensor_latency_s", "sensor_scale", "actuator_latency_s"]] == [0.1, 0.95, 0.05]).all().all()
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+                 f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1",
+                 *keys)
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+    bad = _train(tmp_path / "bad", "actuator.latency_s=0.015")
+    assert bad.returncode != 0 and "actuator.latency_s = 0.015 s is not a multiple" in bad.stderr
+    mru = _train(tmp_path / "mru", "sensor=mru")
+    assert mru.returncode != 0 and "the env's sensor is sensor=ideal" in mru.stderr
+
+
+def test_robust_training_draws_each_episodes_plant(tmp_path):
+    """train_plant=robust: the training runs on drawn plants (policy.json records the ranges), and a bad
+    range is refused by its key before any training."""
+    out = tmp_path / "robust"
+    proc = _train(out, "train_plant=robust", "train.total_frames=800", "train.eval_every=800")
+    assert proc.returncode == 0, proc.stderr
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["train_plant"]["kind"] == "random" and meta["train_plant"]["m"] == [250.0, 10000.0]
+    assert np.isfinite(pd.read_csv(out / "learning_curve.csv")["reward"]).all()
+    bad = _train(tmp_path / "bad", "train_plant=robust", "train_plant.m=[2000,1000]")
+    assert bad.returncode != 0 and "train_plant.m must be [lo, hi] with lo <= hi" in bad.stderr

@@ -27,11 +27,15 @@ from torchrl.envs import Compose, InitTracker, TransformedEnv
 from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.heave_estimate import KalmanHeaveObservation
 from ahc.envs.observation import history_transform
 from ahc.estimation.kalman import KalmanHeaveEstimator
 from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
+from ahc.plant import ActuatorConfig
+from ahc.plant.distribution import PlantDistribution
+from ahc.sensor import SensorConfig
 from ahc.runinfo import atomic_write_csv
 from ahc.tracking import LoggerConfig, make_logger
 from ahc.winch import WinchParams
@@ -117,13 +121,17 @@ class Trainer:
         validation: Exogenous, out: Path, seed: int, scenario: Scenario = Scenario(), noise=None, disturbance=None,
         resume_path: Path | None = None, run_config: dict | None = None, preview: PreviewConfig | None = None,
         settle_s: float = 0.0, tracking: LoggerConfig = LoggerConfig(), run_name: str | None = None,
-        estimator: KalmanHeaveEstimator | None = None,
+        estimator: KalmanHeaveEstimator | None = None, sensor: SensorConfig | None = None,
+        actuator: ActuatorConfig | None = None, plants: PlantDistribution | None = None,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
         self.pool, self.validation, self.out, self.seed = pool, validation, Path(out), seed
         self.scenario, self.noise, self.disturbance = scenario, noise, disturbance
         self.estimator = estimator  # the env's observation goes through it (validation: estimated already)
+        # the env's sensor (validation: sensed already) and the drive's delay, in sub-steps, for both
+        self.sensor, self.drive_delay = env_sensor_and_drive(sensor, actuator, env_cfg.dt, env_cfg.n_substeps)
+        self.actuator, self.plants = actuator, plants  # plants: each episode's drawn winch and delays
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
@@ -148,7 +156,8 @@ class Trainer:
     def _env(self) -> TransformedEnv:
         env = HeaveCompensationEnv(
             self.pool, self.env_cfg, self.winch, batch_size=self.cfg.envs, noise=self.noise,
-            disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames,
+            disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames, sensor=self.sensor,
+            actuator=self.actuator, plants=self.plants,
         )
         transforms = [InitTracker()]  # is_init: the OU noise restarts with each episode
         if self.estimator is not None:  # before the history: the frames stack the estimates
@@ -162,7 +171,7 @@ class Trainer:
         exo = self.validation
         rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max,
                             preview=self.preview, drive=self.env_cfg.observe_drive,
-                            history=self.agent.config.history)
+                            history=self.agent.config.history, actuator_delay=self.drive_delay)
         table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
                               self.env_cfg.u_max, self.settle_s)
         table.insert(0, "frames", self.state.frames)

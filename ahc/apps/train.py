@@ -6,6 +6,8 @@
     ahc-train resume=runs/train/<date>/checkpoints   # continue a killed run
     ahc-train logger=tensorboard                     # or mlflow | wandb | none (default csv; docs/tracking.md)
     ahc-train noise=high estimator=kalman            # the policy learns behind the heave estimator
+    ahc-train sensor.latency_s=0.1 actuator.latency_s=0.05   # with the sensor and the drive late
+    ahc-train train_plant=robust                     # each episode on its own drawn payload, oil, swash, delays
     ahc-evaluate controller=policy controller.path=runs/train/<date>/policy
 """
 
@@ -30,6 +32,7 @@ from ahc.config import (
     build, build_disturbance, build_env_config, build_headings, build_heave_model, build_noise, build_oracle,
     build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
+from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Scenario, exogenous, metrics_table, run_actor, scored, signals, synthetic_heave, with_estimate, with_oracle,
@@ -37,6 +40,9 @@ from ahc.evaluation.harness import (
 from ahc.estimation import EstimatorConfig, KalmanHeaveEstimator, noise_model
 from ahc.evaluation.traces import write_learning_curve
 from ahc.ocean.sea_distribution import build_training_seas
+from ahc.plant import ActuatorConfig
+from ahc.plant.distribution import build_plant_distribution
+from ahc.sensor import SensorConfig
 from ahc.runinfo import atomic_write_csv, write_run_record
 from ahc.tracking import build_logger_config, close_logger, final_scalars, log_hparams, log_scalars, run_name
 
@@ -75,6 +81,10 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     winch, env_cfg = build_winch(cfg.winch), build_env_config(cfg.env)
     estimator, noise_on = build_training_estimator(cfg.get("estimator"), cfg.env)
     env_cfg = dataclasses.replace(env_cfg, noise_on=noise_on)
+    sensor = build(SensorConfig, cfg.get("sensor", {}), "sensor")
+    actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
+    _, drive_delay = env_sensor_and_drive(sensor, actuator, env_cfg.dt, env_cfg.n_substeps)
+    plants = build_plant_distribution(cfg.get("train_plant"))
     agent_cfg, train_cfg = build_agent_config(cfg.agent), build(TrainConfig, cfg.train, "train")
     waves = to_dict(cfg.waves)
     seas = build_sea_states(cfg.sea_state)
@@ -91,15 +101,24 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         """Every sea state at every heading of node.headings (null: the ship's), headings outer."""
         seeds = build_seeds(node.seeds, f"{key}.seeds")
         headings = build_headings(node.get("headings"), f"{key}.headings", ship_heading)
-        parts = [synthetic_heave({name: dataclasses.replace(m, heading_deg=h) for name, m in models.items()},
-                                 seeds, float(node.duration), env_cfg.dt, env_cfg.dt) for h in headings]
-        runs = [h for h in headings for _ in parts[0][0]]
-        exo = exogenous(sum((p[0] for p in parts), ()), sum((p[1] for p in parts), ()),
-                        np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
-                        env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
+        def seas(seen_by):  # the heave as it is, or as the sensor reports it (exact, as ahc-evaluate has it)
+            parts = [synthetic_heave({name: dataclasses.replace(m, heading_deg=h) for name, m in models.items()},
+                                     seeds, float(node.duration), env_cfg.dt, env_cfg.dt,
+                                     response=None if seen_by is None else seen_by.transfer) for h in headings]
+            return (sum((p[0] for p in parts), ()), sum((p[1] for p in parts), ()),
+                    np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]))
+
+        runs = [h for h in headings for _ in range(len(models) * len(seeds))]
+        exo = exogenous(*seas(None), env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
+        if not sensor.is_ideal:
+            _, _, sensed_z, sensed_zdot = seas(sensor)
+            exo = dataclasses.replace(exo, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
         return with_estimate(exo, estimator, spectra[0])
 
     preview = build_preview(cfg.get("preview"))
+    if preview.steps and (not sensor.is_ideal or {"sensor_latency_s", "sensor_scale"} & set(plants.ranges)):
+        raise ValueError("preview with a sensor latency or scale: the training pool's preview is predicted from "
+                         "the heave itself; train with sensor.latency_s=0 and sensor.scale=1, or preview=none")
     settle_s = cfg.get("settle_s", 0.0)  # a run recorded before the key scored whole histories
     for key in ("validation", "final"):  # refuse a settle time as long as a held-out history before training
         scored(settle_s, env_cfg.dt, int(float(cfg[key].duration) / env_cfg.dt) + 1)
@@ -113,14 +132,17 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
-            "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator)}
+            "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator),
+            "sensor": {"latency_s": sensor.latency_s, "scale": sensor.scale}, "actuator": dataclasses.asdict(actuator),
+            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
-        tracking=tracking, run_name=run_name(out), estimator=online,
+        tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
+        plants=plants,
     )
     failed = True
     try:
@@ -133,7 +155,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         policy, _ = load_policy(out / "policy")
         exo = held_out(cfg.final, "final")
         rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
-                            drive=env_cfg.observe_drive, history=agent_cfg.history)
+                            drive=env_cfg.observe_drive, history=agent_cfg.history, actuator_delay=drive_delay)
         name = agent_cfg.kind if estimator.kind == "none" else f"{agent_cfg.kind}+{estimator.kind}"  # as ahc-evaluate
         table = metrics_table(exo, signals(exo, rollout), name, Scenario(), winch, env_cfg.u_max, settle_s)
         table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)
@@ -142,6 +164,9 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         table.insert(5, "disturbance", choices.get("disturbance", str(cfg.disturbance.kind)))
         table.insert(6, "frames", state.best_frames)
         table["estimator"] = estimator.kind
+        for column, value in (("sensor_latency_s", sensor.latency_s), ("sensor_scale", sensor.scale),
+                              ("actuator_latency_s", actuator.latency_s)):
+            table[column] = value  # as ahc-evaluate's columns
         atomic_write_csv(out / "metrics.csv", table)
         if tracking.log_final:
             log_scalars(trainer.logger, final_scalars(table), step=state.frames)

@@ -25,9 +25,14 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from ahc.envs.delays import CommandBuffer, env_sensor_and_drive, sensed_record
 from ahc.envs.observation import ObservationLayout
+from ahc.envs.plant_bank import PlantBank
 from ahc.envs.reward import REWARDS, compensation_reward, heave_rms, relative_reward, squared_reward
 from ahc.envs.sources import HeaveSource, SignalSource
+from ahc.plant import ActuatorConfig
+from ahc.plant.distribution import PlantDistribution
+from ahc.sensor import SensorConfig
 from ahc.winch import PRESSURE_SCALE, WinchParams, WinchStepper
 
 INITIAL_STATES = ("paper", "zero", "equilibrium")
@@ -132,6 +137,9 @@ class HeaveCompensationEnv(EnvBase):
         device: torch.device | str | None = None,
         dtype: torch.dtype = torch.float32,
         seed: int | None = None,
+        sensor: SensorConfig | None = None,
+        actuator: ActuatorConfig | None = None,
+        plants: PlantDistribution | None = None,
     ):
         if not (isinstance(batch_size, int) and batch_size >= 1):
             raise ValueError(f"env.batch_size must be an integer >= 1, got {batch_size!r}")
@@ -145,6 +153,10 @@ class HeaveCompensationEnv(EnvBase):
             raise ValueError(f"disturbance must have 1 channel (on zdot_w), got {disturbance.channels}")
         if reference is not None and reference.channels != 2:
             raise ValueError(f"reference must have 2 channels (r, rdot), got {reference.channels}")
+        self.sensor, drive_delay = env_sensor_and_drive(sensor, actuator, config.dt, config.n_substeps)
+        if not self.sensor.is_ideal and config.heave_rate == "forward_difference":
+            raise ValueError("env.heave_rate = 'forward_difference' reads the true heave a step ahead: use "
+                             "'analytic' with a sensor latency or scale")
         super().__init__(batch_size=torch.Size([batch_size]), device=device)
         self.config, self.winch_params, self.dtype = config, winch, dtype
         self.heave_source, self.noise_source, self.disturbance_source = heave, noise, disturbance
@@ -156,8 +168,21 @@ class HeaveCompensationEnv(EnvBase):
         on_cpu = self.device is None or self.device.type == "cpu"
         if config.kernel == "numba" and not on_cpu:
             raise ValueError(f"env.kernel = 'numba' runs on CPU only, the env's device is {self.device}")
+        self._bank = None if plants is None or plants.kind == "fixed" else PlantBank(
+            plants, winch, self.sensor, actuator or ActuatorConfig(), config.dt, config.n_substeps, batch_size, dtype,
+            self.device)
+        if self._bank is not None and config.kernel == "numba":
+            raise ValueError("env.kernel = 'numba' steps one winch for the batch: train_plant.kind = 'random' "
+                             "needs env.kernel = 'torch' or 'auto'")
+        self._drive_delay = drive_delay
+        longest = drive_delay if self._bank is None else max(drive_delay, self._bank.max_drive_delay)
+        self._sent = None if longest == 0 else CommandBuffer(
+            torch.full((batch_size,), drive_delay), config.n_substeps, longest, dtype, self.device)
+        if config.kernel == "numba" and self._sent is not None and not self._sent.held:
+            raise ValueError("env.kernel = 'numba' holds one command a step: an actuator.latency_s that is not a "
+                             "whole number of steps needs env.kernel = 'torch' or 'auto'")
         self._numba = None
-        if config.kernel != "torch" and on_cpu:
+        if config.kernel != "torch" and on_cpu and self._bank is None and (self._sent is None or self._sent.held):
             from ahc.envs import fused_step
             from ahc.envs.reward import REWARD_THRESHOLD, reward_coefficients
 
@@ -182,6 +207,8 @@ class HeaveCompensationEnv(EnvBase):
         # Histories are stored (time, channel, env): at one step the envs' samples of a channel
         # are contiguous, which is what the batched arithmetic wants.
         self._heave = torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)  # z, zdot
+        sensed = not self.sensor.is_ideal or (self._bank is not None and self._bank.draws_sensor)
+        self._sensed = torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev) if sensed else None
         self._noise = None if noise is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
         self._dist = None if disturbance is None else torch.zeros(config.episode_steps, 1, b, dtype=dtype, device=dev)
         self._ref = None if reference is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
@@ -228,6 +255,8 @@ class HeaveCompensationEnv(EnvBase):
         u = tensordict.get("action").reshape(-1).to(self.dtype)
         if not math.isfinite(u.sum().item()):  # one reduction: NaN or inf anywhere
             raise ValueError("action contains NaN or inf")
+        if self._sent is not None:  # what the swash follows over this step
+            u = self._sent(u)
         k_max = self._now.common_k if self._now.common_k is not None else int(self._now.k.max())
         if k_max >= self.config.episode_steps:
             raise RuntimeError(
@@ -247,7 +276,8 @@ class HeaveCompensationEnv(EnvBase):
         if self._numba is not None:
             return self._step_numba(x, u, d, heave, truncated)
         u = u.clamp(-self.config.u_max, self.config.u_max)
-        self._now.x = self.stepper.step(x, u, None if d is None else d[0])
+        held_d = None if d is None else d[0]
+        self._now.x = self.stepper.step(x, u, held_d) if self._bank is None else self._bank.step(x, u, held_d)
         out = self._observe(truncated, heave)
         x, ref = self._now.x, out.get("reference").T
         e = x[:, 3] + heave[0] - ref[0]
@@ -288,6 +318,8 @@ class HeaveCompensationEnv(EnvBase):
                heave.numpy(), ahead, none if on_heave else now(self._noise),
                none if self._ref is None else ref.numpy(), now(self._preview), dt, threshold, slopes, offsets,
                reward_scale, x_out.numpy(), obs.numpy(), reward.view(-1).numpy())
+        if self._sensed is not None:  # the kernel wrote the true heave: the sensor's, late and scaled
+            obs[2:4] = self._history(self._sensed)
         if on_heave:  # the kernel put none on z_w, zdot_w: the motion sensor's noise on the heave channels
             obs[2:4] += self._history(self._noise)
         self._now.x = x_out.T
@@ -318,6 +350,14 @@ class HeaveCompensationEnv(EnvBase):
         n, gen, dev = len(ids), self.rng, self.device
         z, zdot, *preview = self.heave_source.sample(ids.cpu(), self._n_heave, gen)
         self._store(self._heave, ids, torch.stack([z, zdot], dim=-1))
+        draws = None if self._bank is None else self._bank.restart(ids, gen)
+        if self._sensed is not None:
+            records, dt = torch.stack([z, zdot], dim=-1), self.config.dt
+            self._store(self._sensed, ids, sensed_record(records, self.sensor, dt) if draws is None else
+                        torch.stack([sensed_record(r, draw.sensor, dt) for r, draw in zip(records, draws)]))
+        if self._sent is not None:
+            delays = [self._drive_delay] * len(ids) if draws is None else [draw.drive_delay for draw in draws]
+            self._sent.set_delays(ids.to(self.device), torch.tensor(delays, device=self.device))
         if self.config.reward == "relative":
             self._sigma = self._sigma.index_put((ids.to(self.device),), heave_rms(z).to(self.device, self.dtype))
         if self._preview is not None:
@@ -367,6 +407,8 @@ class HeaveCompensationEnv(EnvBase):
             rate_obs = heave[1]
         z_w, zdot_w = self._now.x[:, 3], self._now.x[:, 2]
         z_heave = heave[0]
+        if self._sensed is not None:
+            z_heave, rate_obs = self._history(self._sensed)
         if self._noise is not None:
             noise = self._history(self._noise)
             if self.config.noise_on == "heave":

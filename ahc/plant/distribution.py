@@ -1,0 +1,100 @@
+"""The plants of robust training (the ``train_plant`` group): each training episode draws its winch and
+delays from ranges of the same keys the evaluation's ``plant``, ``sensor`` and ``actuator`` groups take.
+
+``kind: fixed`` trains on the design model with the sensor and actuator groups as they are. ``kind: random``
+draws, for every env at every reset, each key of ``ranges`` from its [lo, hi]: a Table 2 key [SI units]
+log-uniformly when lo > 0 (payload, bulk modulus and time constants are scales), else uniformly (leakage);
+``sensor_latency_s`` and ``actuator_latency_s`` [s] uniformly, rounded to the plant sub-step;
+``sensor_scale`` [-] uniformly. A key left out keeps the design model's (or the group's) value.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import torch
+
+from ahc.config_keys import is_number, refuse_unknown, to_dict
+from ahc.plant.actuator import ActuatorConfig
+from ahc.plant.plant import PLANT_KEYS
+from ahc.sensor import SensorConfig
+from ahc.winch import WinchParams
+from ahc.winch.params import check_param
+
+DISTRIBUTION_KINDS = ("fixed", "random")
+DELAY_KEYS = ("sensor_latency_s", "actuator_latency_s")
+#: What can be drawn: the Table 2 keys but x_p_max (the observation's drive signals are scaled by the
+#: design model's), the two delays and the sensor's scale.
+RANDOM_KEYS = tuple(k for k in PLANT_KEYS if k != "x_p_max") + DELAY_KEYS + ("sensor_scale",)
+
+
+@dataclass(frozen=True)
+class PlantDraw:
+    """One env's episode: its winch, its sensor (latency and scale) and its drive delay [sub-steps]."""
+
+    params: WinchParams
+    sensor: SensorConfig
+    drive_delay: int
+
+
+@dataclass(frozen=True)
+class PlantDistribution:
+    """kind: ``fixed`` or ``random``; ranges: {key: (lo, hi)} (see the module)."""
+
+    kind: str = "fixed"
+    ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.kind not in DISTRIBUTION_KINDS:
+            raise ValueError(f"train_plant.kind must be one of {DISTRIBUTION_KINDS}, got {self.kind!r}")
+        if self.kind == "fixed" and self.ranges:
+            raise ValueError(f"train_plant.kind = 'fixed' draws nothing: drop {sorted(self.ranges)} or use 'random'")
+        refuse_unknown(dict(self.ranges), RANDOM_KEYS, "train_plant")
+        clean = {}
+        for key, value in self.ranges.items():
+            pair = list(value) if isinstance(value, (list, tuple)) else None
+            if not (pair and len(pair) == 2 and all(is_number(v) and math.isfinite(v) for v in pair)
+                    and pair[0] <= pair[1]):
+                raise ValueError(f"train_plant.{key} must be [lo, hi] with lo <= hi, got {value!r}")
+            for v in pair:
+                if key in PLANT_KEYS:
+                    check_param(key, v, "train_plant")
+                elif v < 0 or (key == "sensor_scale" and v <= 0):
+                    raise ValueError(f"train_plant.{key} must be {'> 0' if key == 'sensor_scale' else '>= 0 s'}, "
+                                     f"got {value!r}")
+            clean[key] = (float(pair[0]), float(pair[1]))
+        object.__setattr__(self, "ranges", clean)
+
+    def draw(self, n: int, design: WinchParams, sensor: SensorConfig, actuator: ActuatorConfig, substep_s: float,
+             generator: torch.Generator) -> list[PlantDraw]:
+        """n episodes' plants; substep_s [s]: the plant sub-step the delays are rounded to."""
+        u = torch.rand(n, len(self.ranges), generator=generator, dtype=torch.float64)
+        draws = []
+        for i in range(n):
+            values = {}
+            for j, (key, (lo, hi)) in enumerate(self.ranges.items()):
+                log = key in PLANT_KEYS and lo > 0
+                v = math.exp(math.log(lo) + (math.log(hi) - math.log(lo)) * u[i, j].item()) if log \
+                    else lo + (hi - lo) * u[i, j].item()
+                values[key] = round(v / substep_s) * substep_s if key in DELAY_KEYS else v
+            params = replace(design, **{k: v for k, v in values.items() if k in PLANT_KEYS})
+            seen = replace(sensor, latency_s=values.get("sensor_latency_s", sensor.latency_s),
+                           scale=values.get("sensor_scale", sensor.scale))
+            delay = round(values.get("actuator_latency_s", actuator.latency_s) / substep_s)
+            draws.append(PlantDraw(params, seen, delay))
+        return draws
+
+    @property
+    def max_drive_delay_s(self) -> float | None:
+        """The longest drive delay it can draw [s] (None: the actuator group's)."""
+        return self.ranges["actuator_latency_s"][1] if "actuator_latency_s" in self.ranges else None
+
+
+def build_plant_distribution(node: Mapping | Any) -> PlantDistribution:
+    """The ``train_plant`` group: ``kind`` and, for ``random``, a [lo, hi] per key to draw."""
+    values = to_dict(node or {})
+    kind = values.pop("kind", "fixed")
+    return PlantDistribution(kind, {k: v for k, v in values.items() if v is not None})

@@ -1,0 +1,85 @@
+"""Robust training's plants (`ahc.plant.distribution`, `ahc.envs.plant_bank`): the draws follow their
+ranges, and each env of the batch runs the closed loop of its own drawn plant and delays, as run_actor
+runs that plant."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import torch
+from tensordict.nn import TensorDictModule
+
+from ahc.config import build_heave_model
+from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.evaluation.harness import exogenous, run_actor, synthetic_heave
+from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.plant import ActuatorConfig
+from ahc.plant.distribution import PlantDistribution, build_plant_distribution
+from ahc.sensor import SensorConfig, sensed_heave
+from ahc.winch import WinchParams
+
+DT, N, STEPS, B = 0.1, 10, 150, 4
+
+
+def test_the_draws_follow_their_ranges():
+    dist = PlantDistribution("random", {"m": [250.0, 10000.0], "k_1p": [0.0, 1e-11], "actuator_latency_s": [0.0, 0.1],
+                                        "sensor_scale": [0.95, 1.05]})
+    draws = dist.draw(4000, WinchParams(), SensorConfig(), ActuatorConfig(), 0.01, torch.Generator().manual_seed(0))
+    log_m = np.log([d.params.m for d in draws])
+    lo, hi = math.log(250), math.log(10000)
+    assert log_m.min() >= lo and log_m.max() <= hi
+    assert abs(log_m.mean() - (lo + hi) / 2) < 0.05 and abs(log_m.std() - (hi - lo) / math.sqrt(12)) < 0.05
+    leak = np.array([d.params.k_1p for d in draws])
+    assert abs(leak.mean() - 5e-12) < 2e-13  # uniform from 0
+    delays = np.array([d.drive_delay for d in draws])
+    assert set(delays) <= set(range(11)) and abs(delays.mean() - 5) < 0.15  # whole sub-steps of 0.01 s
+    assert abs(np.mean([d.sensor.scale for d in draws]) - 1.0) < 0.002
+    assert {d.params.K_oil for d in draws} == {WinchParams().K_oil}  # a key left out is the design model's
+
+
+def _records():
+    models = {s: build_heave_model(PAPER_SEA_STATES[s], {"heading_deg": 90.0}, {}) for s in ("moderate", "rough")}
+    return synthetic_heave(models, [3, 4], STEPS * DT, DT, DT)
+
+
+def test_each_env_runs_its_own_drawn_plant_sensor_and_drive():
+    seas, seeds, z, zdot = _records()
+    dist = PlantDistribution("random", {"m": [500.0, 8000.0], "T_w": [0.5, 2.0], "sensor_latency_s": [0.0, 0.2],
+                                        "actuator_latency_s": [0.0, 0.1]})
+    env = HeaveCompensationEnv(RecordedHeave(torch.as_tensor(z), torch.as_tensor(zdot), DT, random_window=False),
+                               EnvConfig(dt=DT, n_substeps=N, episode_steps=STEPS, initial_state="zero"),
+                               batch_size=B, seed=1, dtype=torch.float64, plants=dist)
+    torch.manual_seed(0)
+    actor = torch.nn.Sequential(torch.nn.Linear(4, 16), torch.nn.Tanh(), torch.nn.Linear(16, 1)).double()
+    with torch.no_grad():
+        actor[0].weight.mul_(20.0)
+        td = env.rollout(STEPS, TensorDictModule(actor, ["observation"], ["action"]), break_when_any_done=False)
+    states = torch.cat([td["winch_state"], td["next", "winch_state"][:, -1:]], dim=1).numpy()
+    draws = env._bank.draws
+    assert len({(d.params.m, d.drive_delay) for d in draws}) == B  # four different plants
+    for i, draw in enumerate(draws):
+        seen = sensed_heave(draw.sensor, z[i:i + 1], zdot[i:i + 1], DT)
+        exo = replace(exogenous(seas[i:i + 1], seeds[i:i + 1], z[i:i + 1], zdot[i:i + 1], DT, DT),
+                      sensed_z=seen[0], sensed_zdot=seen[1])
+        alone = run_actor(actor, exo, draw.params, N, 10.0, dtype=torch.float64, design=WinchParams(),
+                          actuator_delay=draw.drive_delay).states
+        np.testing.assert_allclose(states[i:i + 1], alone, atol=1e-9)
+        nominal = run_actor(actor, exo, WinchParams(), N, 10.0, dtype=torch.float64,
+                            actuator_delay=draw.drive_delay).states
+        assert np.abs(states[i:i + 1] - nominal).max() > 1e-4  # its own plant, not the design model
+
+
+@pytest.mark.parametrize("node, message", [
+    ({"kind": "random", "mass": [1, 2]}, "mass"),
+    ({"kind": "random", "m": [2000, 1000]}, r"train_plant.m must be \[lo, hi\] with lo <= hi"),
+    ({"kind": "random", "m": [0, 1000]}, "train_plant.m"),
+    ({"kind": "random", "actuator_latency_s": [-0.1, 0.1]}, "train_plant.actuator_latency_s must be >= 0 s"),
+    ({"kind": "random", "sensor_scale": [0, 1]}, "train_plant.sensor_scale must be > 0"),
+    ({"kind": "random", "x_p_max": [0.5, 1]}, "x_p_max"),
+    ({"kind": "fixed", "m": [500, 1000]}, "draws nothing"),
+    ({"kind": "sometimes"}, "train_plant.kind must be one of"),
+])
+def test_bad_ranges_are_refused_by_key(node, message):
+    with pytest.raises(ValueError, match=message):
+        build_plant_distribution(node)
