@@ -46,6 +46,7 @@ validation:             # held-out histories for policy selection (every train.e
   duration: 1000.0
   seeds: [1000]
   headings: null        # wave headings [deg] of the held-out histories (null: ship.heading_deg)
+  plants: 0             # also on this many plants drawn from train_plant (robust); the score: the worst plant's
 final:                  # fresh histories for the selected policy's report (metrics.csv)
   duration: 10000.0
   seeds: [2000]

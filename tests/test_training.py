@@ -261,14 +261,24 @@ def test_training_with_the_sensor_and_the_drive_late_is_evaluated_with_them(tmp_
     assert mru.returncode != 0 and "the env's sensor is sensor=ideal" in mru.stderr
 
 
-def test_robust_training_draws_each_episodes_plant(tmp_path):
-    """train_plant=robust: the training runs on drawn plants (policy.json records the ranges), and a bad
-    range is refused by its key before any training."""
+def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_path):
+    """train_plant=robust with validation.plants=2: the training runs on drawn plants (policy.json records the
+    ranges), the validation runs on the design model and two drawn plants (validation_plants.csv), the
+    selection score is the worst plant's, and bad input is refused by its key before any training."""
     out = tmp_path / "robust"
-    proc = _train(out, "train_plant=robust", "train.total_frames=800", "train.eval_every=800")
+    proc = _train(out, "train_plant=robust", "validation.plants=2", "train.total_frames=1600", "train.eval_every=800")
     assert proc.returncode == 0, proc.stderr
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["train_plant"]["kind"] == "random" and meta["train_plant"]["m"] == [250.0, 10000.0]
     assert np.isfinite(pd.read_csv(out / "learning_curve.csv")["reward"]).all()
-    bad = _train(tmp_path / "bad", "train_plant=robust", "train_plant.m=[2000,1000]")
-    assert bad.returncode != 0 and "train_plant.m must be [lo, hi] with lo <= hi" in bad.stderr
+    drawn = pd.read_csv(out / "validation_plants.csv")
+    assert list(drawn["plant"]) == ["plant_0", "plant_1"] and drawn["payload_kg"].between(250, 10000).all()
+    validation = pd.read_csv(out / "validation.csv")
+    moderate = validation[validation["sea_state"] == "moderate"]
+    worst = moderate.groupby(["frames", "plant"])["compensation_pct"].mean().groupby("frames").min()
+    assert set(validation["plant"]) == {"design", "plant_0", "plant_1"}
+    assert meta["frames"] == worst.idxmax() and meta["validation_moderate_pct"] == pytest.approx(worst.max())
+    for override, message in ((["train_plant.m=[2000,1000]"], "train_plant.m must be [lo, hi] with lo <= hi"),
+                              (["train_plant=fixed"], "validation.plants draws its plants from train_plant")):
+        bad = _train(tmp_path / "bad", "train_plant=robust", "validation.plants=2", *override)
+        assert bad.returncode != 0 and message in bad.stderr, bad.stderr

@@ -14,6 +14,7 @@ to the same frame and update counts. The env itself is re-seeded on resume (a ne
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,7 +35,7 @@ from ahc.estimation.kalman import KalmanHeaveEstimator
 from ahc.prediction.preview import PreviewConfig
 from ahc.evaluation.harness import Exogenous, Scenario, metrics_table, run_actor, signals
 from ahc.plant import ActuatorConfig
-from ahc.plant.distribution import PlantDistribution
+from ahc.plant.distribution import PlantDistribution, PlantDraw
 from ahc.sensor import SensorConfig
 from ahc.runinfo import atomic_write_csv
 from ahc.tracking import LoggerConfig, make_logger
@@ -123,6 +124,7 @@ class Trainer:
         settle_s: float = 0.0, tracking: LoggerConfig = LoggerConfig(), run_name: str | None = None,
         estimator: KalmanHeaveEstimator | None = None, sensor: SensorConfig | None = None,
         actuator: ActuatorConfig | None = None, plants: PlantDistribution | None = None,
+        validation_plants: Sequence[tuple[str, Exogenous, PlantDraw]] = (),
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
@@ -132,6 +134,7 @@ class Trainer:
         # the env's sensor (validation: sensed already) and the drive's delay, in sub-steps, for both
         self.sensor, self.drive_delay = env_sensor_and_drive(sensor, actuator, env_cfg.dt, env_cfg.n_substeps)
         self.actuator, self.plants = actuator, plants  # plants: each episode's drawn winch and delays
+        self.validation_plants = tuple(validation_plants)  # (name, its held-out histories as sensed, plant)
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
@@ -167,13 +170,21 @@ class Trainer:
         return TransformedEnv(env, Compose(*transforms) if len(transforms) > 1 else transforms[0])
 
     def evaluate(self) -> pd.DataFrame:
-        """The deterministic policy on the held-out histories: one row per sea state and seed."""
-        exo = self.validation
-        rollout = run_actor(self.agent.policy(), exo, self.winch, self.env_cfg.n_substeps, self.env_cfg.u_max,
-                            preview=self.preview, drive=self.env_cfg.observe_drive,
-                            history=self.agent.config.history, actuator_delay=self.drive_delay)
-        table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, self.winch,
-                              self.env_cfg.u_max, self.settle_s)
+        """The deterministic policy on the held-out histories: one row per sea state and seed (and, with
+        validation plants, per plant: ``design`` and each drawn one, in the ``plant`` column)."""
+        cases = [("design", self.validation, self.winch, self.drive_delay),
+                 *((name, exo, draw.params, draw.drive_delay) for name, exo, draw in self.validation_plants)]
+        tables = []
+        for name, exo, plant, delay in cases:
+            rollout = run_actor(self.agent.policy(), exo, plant, self.env_cfg.n_substeps, self.env_cfg.u_max,
+                                preview=self.preview, drive=self.env_cfg.observe_drive,
+                                history=self.agent.config.history, design=self.winch, actuator_delay=delay)
+            table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, plant,
+                                  self.env_cfg.u_max, self.settle_s)
+            if self.validation_plants:
+                table.insert(0, "plant", name)
+            tables.append(table)
+        table = pd.concat(tables, ignore_index=True)
         table.insert(0, "frames", self.state.frames)
         return table
 
@@ -212,7 +223,9 @@ class Trainer:
         table = self.evaluate()
         self.state.validation.extend(table.to_dict("records"))
         rows = table if self.cfg.select_on == "all" else table[table["sea_state"] == self.cfg.select_on]
-        score = float(rows["compensation_pct"].mean())
+        # with validation plants, the worst plant's: robust training selects on its worst case
+        score = float(rows.groupby("plant")["compensation_pct"].mean().min() if "plant" in rows
+                      else rows["compensation_pct"].mean())
         if score > self.state.best:
             self.state.best, self.state.best_frames = score, self.state.frames
             export_policy(self.agent.policy(), self.out / "policy",

@@ -97,8 +97,9 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     noise, dist = build_noise(cfg.noise, env_cfg.dt), build_disturbance(cfg.disturbance, env_cfg.dt)
     spectra = (None if noise is None else noise.spectrum, None if dist is None else dist.spectrum)
 
-    def held_out(node, key):
-        """Every sea state at every heading of node.headings (null: the ship's), headings outer."""
+    def held_out(node, key, seen_by: SensorConfig = sensor):
+        """Every sea state at every heading of node.headings (null: the ship's), headings outer, as the
+        sensor ``seen_by`` reports it."""
         seeds = build_seeds(node.seeds, f"{key}.seeds")
         headings = build_headings(node.get("headings"), f"{key}.headings", ship_heading)
         def seas(seen_by):  # the heave as it is, or as the sensor reports it (exact, as ahc-evaluate has it)
@@ -110,8 +111,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
 
         runs = [h for h in headings for _ in range(len(models) * len(seeds))]
         exo = exogenous(*seas(None), env_cfg.dt, env_cfg.dt, *spectra, headings=runs)
-        if not sensor.is_ideal:
-            _, _, sensed_z, sensed_zdot = seas(sensor)
+        if not seen_by.is_ideal:
+            _, _, sensed_z, sensed_zdot = seas(seen_by)
             exo = dataclasses.replace(exo, sensed_z=sensed_z, sensed_zdot=sensed_zdot)
         return with_estimate(exo, estimator, spectra[0])
 
@@ -137,12 +138,28 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
+    n_plants = cfg.validation.get("plants", 0)
+    if isinstance(n_plants, bool) or not isinstance(n_plants, int) or n_plants < 0:
+        raise ValueError(f"validation.plants must be an integer >= 0, got {n_plants!r}")
+    if n_plants and plants.kind == "fixed":
+        raise ValueError("validation.plants draws its plants from train_plant, which is 'fixed': use "
+                         "train_plant=robust (or kind: random), or validation.plants=0")
+    draws = plants.draw(n_plants, winch, sensor, actuator, env_cfg.dt / env_cfg.n_substeps,
+                        torch.Generator().manual_seed(int(cfg.seed) + 7_000_001)) if n_plants else []
+    validation_plants = [(f"plant_{i}", held_out(cfg.validation, "validation", d.sensor), d)
+                         for i, d in enumerate(draws)]
+    if draws:
+        atomic_write_csv(out / "validation_plants.csv", pd.DataFrame([
+            {"plant": name, "payload_kg": d.params.m, "K_oil_pa": d.params.K_oil, "T_w_s": d.params.T_w,
+             "leakage_m3_s_pa": d.params.k_1p + d.params.k_1m, "sensor_latency_s": d.sensor.latency_s,
+             "sensor_scale": d.sensor.scale, "actuator_latency_s": d.drive_delay * env_cfg.dt / env_cfg.n_substeps}
+            for name, _, d in validation_plants]))
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
         noise=noise, disturbance=dist, resume_path=resume_path,
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
         tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
-        plants=plants,
+        plants=plants, validation_plants=validation_plants,
     )
     failed = True
     try:

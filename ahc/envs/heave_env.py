@@ -12,6 +12,8 @@ computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(.
 appends its P channels, the previewed z_winch(t_k + j stride dt), to the observation: (B, 4 + P).
 ``env.observe_drive`` appends the drive's own signals after them, sat(x_p) / x_p_max and zdot_w / v_max
 (true values: the swash sensor and the drum encoder, no MRU noise), as `ahc.envs.observation` lays out.
+``sensor`` / ``actuator`` delay the observed heave and the commands (`ahc.envs.delays`); ``plants`` draws
+each env's winch and delays at its reset (`ahc.envs.plant_bank`, robust training).
 """
 
 from __future__ import annotations

@@ -264,8 +264,8 @@ def write_learning_curve(path: str | Path, curve, application_id: str = "ahc", v
     """A Rerun recording of a training run's learning curve (a DataFrame with ``episode`` and
     `LEARNING_COLUMNS`): one ``rr.Scalars`` column per entity /learning/<column> on the sequence
     timeline ``episode`` (the paper's Fig. 6: episode reward and its mean over the last 30) and, from
-    ``validation`` (validation.csv's rows), the held-out compensation % of every sea state (and heading)
-    as /validation/<sea>[/<heading>deg] on the sequence timeline ``frames``."""
+    ``validation`` (validation.csv's rows), the held-out compensation % of every sea state (and heading, and
+    plant) as /validation/<sea>[/<heading>deg][/<plant>] on the sequence timeline ``frames``."""
     path = Path(path)
     rec = rr.RecordingStream(application_id, recording_id=uuid.uuid4())
     with atomic_path(path) as tmp:
@@ -277,10 +277,12 @@ def write_learning_curve(path: str | Path, curve, application_id: str = "ahc", v
                 values = np.asarray(curve[column], dtype=np.float64)
                 rec.send_columns(f"/learning/{column}", indexes=[rr.TimeColumn("episode", sequence=episodes)],
                                  columns=rr.Scalars.columns(scalars=values))
-            keys = ["sea_state"] + (["heading_deg"] if validation is not None and "heading_deg" in validation else [])
-            for key, rows in ([] if validation is None else validation.groupby(keys)):
-                key = key if isinstance(key, tuple) else (key,)
-                entity = "/validation/" + "/".join([key[0], *(f"{h:g}deg" for h in key[1:])])
+            extra = [k for k in ("heading_deg", "plant") if validation is not None and k in validation]
+            for key, rows in ([] if validation is None else validation.groupby(["sea_state", *extra])):
+                key = dict(zip(["sea_state", *extra], key if isinstance(key, tuple) else (key,)))
+                parts = [key["sea_state"], *([f"{key['heading_deg']:g}deg"] if "heading_deg" in key else []),
+                         *([str(key["plant"])] if "plant" in key else [])]
+                entity = "/validation/" + "/".join(parts)
                 rows = rows.groupby("frames")["compensation_pct"].mean()
                 rec.send_columns(entity, indexes=[rr.TimeColumn("frames", sequence=rows.index.to_numpy(np.int64))],
                                  columns=rr.Scalars.columns(scalars=rows.to_numpy(np.float64)))
