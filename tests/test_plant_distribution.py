@@ -38,6 +38,16 @@ def test_the_draws_follow_their_ranges():
     assert {d.params.K_oil for d in draws} == {WinchParams().K_oil}  # a key left out is the design model's
 
 
+def test_stratified_draws_put_one_plant_in_each_stratum_of_every_range():
+    dist = PlantDistribution("random", {"m": [250.0, 10000.0], "sensor_scale": [0.95, 1.05]})
+    draws = dist.draw(5, WinchParams(), SensorConfig(), ActuatorConfig(), 0.01, torch.Generator().manual_seed(3),
+                      stratified=True)
+    strata_m = sorted(int(5 * (math.log(d.params.m) - math.log(250)) / (math.log(10000) - math.log(250)))
+                      for d in draws)
+    strata_scale = sorted(int(5 * (d.sensor.scale - 0.95) / 0.1) for d in draws)
+    assert strata_m == strata_scale == [0, 1, 2, 3, 4]
+
+
 def _records():
     models = {s: build_heave_model(PAPER_SEA_STATES[s], {"heading_deg": 90.0}, {}) for s in ("moderate", "rough")}
     return synthetic_heave(models, [3, 4], STEPS * DT, DT, DT)

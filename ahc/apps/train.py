@@ -145,14 +145,14 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         raise ValueError("validation.plants draws its plants from train_plant, which is 'fixed': use "
                          "train_plant=robust (or kind: random), or validation.plants=0")
     draws = plants.draw(n_plants, winch, sensor, actuator, env_cfg.dt / env_cfg.n_substeps,
-                        torch.Generator().manual_seed(int(cfg.seed) + 7_000_001)) if n_plants else []
+                        torch.Generator().manual_seed(int(cfg.seed) + 7_000_001), stratified=True) if n_plants else []
     validation_plants = [(f"plant_{i}", held_out(cfg.validation, "validation", d.sensor), d)
                          for i, d in enumerate(draws)]
     if draws:
         atomic_write_csv(out / "validation_plants.csv", pd.DataFrame([
             {"plant": name, "payload_kg": d.params.m, "K_oil_pa": d.params.K_oil, "T_w_s": d.params.T_w,
              "leakage_m3_s_pa": d.params.k_1p + d.params.k_1m, "sensor_latency_s": d.sensor.latency_s,
-             "sensor_scale": d.sensor.scale, "actuator_latency_s": d.drive_delay * env_cfg.dt / env_cfg.n_substeps}
+             "sensor_scale": d.sensor.scale, "actuator_latency_s": round(d.drive_delay * env_cfg.dt / env_cfg.n_substeps, 9)}
             for name, _, d in validation_plants]))
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),

@@ -69,9 +69,14 @@ class PlantDistribution:
         object.__setattr__(self, "ranges", clean)
 
     def draw(self, n: int, design: WinchParams, sensor: SensorConfig, actuator: ActuatorConfig, substep_s: float,
-             generator: torch.Generator) -> list[PlantDraw]:
-        """n episodes' plants; substep_s [s]: the plant sub-step the delays are rounded to."""
+             generator: torch.Generator, stratified: bool = False) -> list[PlantDraw]:
+        """n episodes' plants; substep_s [s]: the plant sub-step the delays are rounded to; stratified: a Latin
+        hypercube (each key's n draws one in each of n equal strata of its range, the strata shuffled per key),
+        so that a few validation plants cover every range."""
         u = torch.rand(n, len(self.ranges), generator=generator, dtype=torch.float64)
+        if stratified:
+            strata = torch.stack([torch.randperm(n, generator=generator) for _ in self.ranges], dim=1)
+            u = (strata + u) / n
         draws = []
         for i in range(n):
             values = {}
