@@ -90,3 +90,8 @@ def test_delays_the_env_cannot_run_are_refused_by_key():
         _env(SensorConfig(kind="mru"))
     with pytest.raises(ValueError, match="env.kernel = 'numba' holds one command a step"):
         _env(actuator=ActuatorConfig(latency_s=0.05), kernel="numba")
+    _, _, z, zdot = _records()
+    heave = RecordedHeave(torch.as_tensor(z), torch.as_tensor(zdot), DT, random_window=False)
+    with pytest.raises(ValueError, match="forward_difference' reads the true heave a step ahead"):
+        HeaveCompensationEnv(heave, EnvConfig(episode_steps=STEPS - 1, heave_rate="forward_difference"),
+                             sensor=SensorConfig(scale=1.05))

@@ -156,9 +156,6 @@ class HeaveCompensationEnv(EnvBase):
         if reference is not None and reference.channels != 2:
             raise ValueError(f"reference must have 2 channels (r, rdot), got {reference.channels}")
         self.sensor, drive_delay = env_sensor_and_drive(sensor, actuator, config.dt, config.n_substeps)
-        if not self.sensor.is_ideal and config.heave_rate == "forward_difference":
-            raise ValueError("env.heave_rate = 'forward_difference' reads the true heave a step ahead: use "
-                             "'analytic' with a sensor latency or scale")
         super().__init__(batch_size=torch.Size([batch_size]), device=device)
         self.config, self.winch_params, self.dtype = config, winch, dtype
         self.heave_source, self.noise_source, self.disturbance_source = heave, noise, disturbance
@@ -210,6 +207,9 @@ class HeaveCompensationEnv(EnvBase):
         # are contiguous, which is what the batched arithmetic wants.
         self._heave = torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)  # z, zdot
         sensed = not self.sensor.is_ideal or (self._bank is not None and self._bank.draws_sensor)
+        if sensed and config.heave_rate == "forward_difference":
+            raise ValueError("env.heave_rate = 'forward_difference' reads the true heave a step ahead: use "
+                             "'analytic' with a sensor latency or scale")
         self._sensed = torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev) if sensed else None
         self._noise = None if noise is None else torch.zeros(self._n_heave, 2, b, dtype=dtype, device=dev)
         self._dist = None if disturbance is None else torch.zeros(config.episode_steps, 1, b, dtype=dtype, device=dev)
@@ -257,14 +257,14 @@ class HeaveCompensationEnv(EnvBase):
         u = tensordict.get("action").reshape(-1).to(self.dtype)
         if not math.isfinite(u.sum().item()):  # one reduction: NaN or inf anywhere
             raise ValueError("action contains NaN or inf")
-        if self._sent is not None:  # what the swash follows over this step
-            u = self._sent(u)
         k_max = self._now.common_k if self._now.common_k is not None else int(self._now.k.max())
         if k_max >= self.config.episode_steps:
             raise RuntimeError(
                 f"an episode ended after env.episode_steps = {self.config.episode_steps} steps: "
                 "reset the env (or the finished envs through '_reset') before stepping on"
             )
+        if self._sent is not None:  # what the swash follows over this step
+            u = self._sent(u)
         d, x = None if self._dist is None else self._history(self._dist), self._now.x
         if self._now.common_k is None:
             self._now.k += 1
