@@ -120,6 +120,12 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
     assert (evaluated["controller"] == "ddpg+kalman").all()
     np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+    assert "note: the policy was trained behind" not in ev.stdout
+    raw = run_app("evaluate", f"hydra.run.dir={tmp_path / 'raw'}", "controller=policy",
+                  f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false",
+                  "threads=1", "noise=high", "sea_state=slight")
+    assert raw.returncode == 0, raw.stderr
+    assert "the policy was trained behind estimator=kalman; this evaluation runs it behind estimator=none" in raw.stdout
 
 
 @pytest.mark.parametrize("overrides, message", [

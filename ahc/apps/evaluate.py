@@ -86,12 +86,14 @@ def _noise_floor_pct(model: WinchHeaveModel, noise: FlatSpectrum, sensor: Sensor
 
 @dataclass(frozen=True)
 class Runner:
-    """A controller ready to run: its name, control step dt [s], bound u_max and closed loop."""
+    """A controller ready to run: its name, control step dt [s], bound u_max and closed loop; a trained
+    policy's ``trained_behind``: the estimator kind it was trained behind (policy.json), else None."""
 
     name: str
     dt: float
     u_max: float
     run: Callable[[Exogenous], Rollout]
+    trained_behind: str | None = None
 
 
 def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams | None = None,
@@ -109,7 +111,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     if compensation not in LATENCY_COMPENSATION:
         raise ValueError(f"controller.latency_compensation must be one of {LATENCY_COMPENSATION}, "
                          f"got {compensation!r}")
-    kind = values.get("kind")
+    kind, trained_behind = values.get("kind"), None
     if kind == "mpc":
         mpc = build_mpc(values, winch)
         name, dt, u_max, steps, predictor = mpc.name, mpc.dt, mpc.u_max, n_substeps, None
@@ -125,6 +127,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
         policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
         steps, u_max, dt, predictor = int(meta["n_substeps"]), float(meta["u_max"]), float(meta["dt"]), ARConfig()
         preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
+        trained_behind = (meta.get("estimator") or {}).get("kind", "none")  # a policy from before the key: none
         # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
         name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN)
                                       else str(meta.get("agent", "policy")))
@@ -142,7 +145,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
                           sensed_zdot=compensate_latency(exo.seen_zdot, sensor.latency_s, exo.dt, predictor))
         return run(exo, delay)
 
-    return Runner(name if compensation == "none" else f"{name}+{compensation}", dt, u_max, closed_loop)
+    return Runner(name if compensation == "none" else f"{name}+{compensation}", dt, u_max, closed_loop,
+                  trained_behind)
 
 
 def _sensor_samples(exo: Exogenous, sensor: SensorConfig, synthesize, resynthesize, step: float,
@@ -178,6 +182,9 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     estimator = build(EstimatorConfig, cfg.get("estimator", {}), "estimator")
     actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
     controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator)
+    if controller.trained_behind not in (None, estimator.kind):
+        print(f"note: the policy was trained behind estimator={controller.trained_behind}; this evaluation runs it "
+              f"behind estimator={estimator.kind}")
     sensor.samples_per_step(controller.dt)  # a sensor rate off the control grid is refused before the runs
     scenario = build_scenario(cfg.scenario)
     dt = controller.dt
