@@ -71,8 +71,12 @@ def test_error_features_are_the_compensated_motion_and_fold_into_the_snapshot():
     expected = torch.stack([(obs[:, 0] + obs[:, 2]) / 0.01, (obs[:, 1] + obs[:, 3]) / 0.02, obs[:, 2] / 0.5,
                             obs[:, 3] / 0.4, obs[:, 4] / 0.5, obs[:, 5] / 0.5], dim=1)
     torch.testing.assert_close(features, expected)
-    action = agent.actor(TensorDict({"observation": obs}, [8]))["action"]
-    torch.testing.assert_close(agent.policy()(obs), action, rtol=1e-5, atol=1e-5)
+    # the snapshot folds the feature map into the first layer: equal in float64 (in float32 the 1/0.01 scales
+    # leave rounding differences of order 1e-5 of the action)
+    agent.actor.double()
+    policy, obs64 = agent.policy(), obs.double()
+    action = agent.actor(TensorDict({"observation": obs64}, [8]))["action"]
+    torch.testing.assert_close(policy(obs64), action, rtol=1e-12, atol=1e-12)
 
 
 def test_a_preview_policy_exports_and_loads_with_its_observation_size(tmp_path):
