@@ -23,7 +23,7 @@ hydra:
   mode: MULTIRUN
   sweeper:
     params:
-      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,ddpg_noise
+      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,ddpg_noise,ddpg_robust
       perturbation: glob(*)
   sweep:
     dir: runs/robustness/${now:%Y-%m-%d_%H-%M-%S}

@@ -153,6 +153,20 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
     assert pct["ddpg_noise"] > 90 and pct["ddpg"] < pct["ddpg_noise"] - 10
 
 
+def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp_path):
+    # docs/robustness.md (4 seas x 3000 s, seed 6000): at 5 t ddpg_robust 92.9 %, ddpg 36.3 %; on this 400 s
+    # moderate history 96.7 and 70.9 %; on the design model it gives up about 3 points (96.7 against 99.7 %)
+    pct = {}
+    for controller in ("ddpg", "ddpg_robust"):
+        for plant in ("nominal", "payload_5t"):
+            proc, out = _run(tmp_path, f"controller={controller}", f"plant={plant}", "sea_state=moderate",
+                             "traces=false", name=f"{controller}_{plant}")
+            assert proc.returncode == 0, proc.stderr
+            pct[controller, plant] = pd.read_csv(out / "metrics.csv")["compensation_pct"].iloc[0]
+    assert pct["ddpg_robust", "payload_5t"] > 95 and pct["ddpg", "payload_5t"] < pct["ddpg_robust", "payload_5t"] - 20
+    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 4
+
+
 @pytest.mark.parametrize(
     "override,message",
     [
@@ -167,7 +181,7 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope",
-         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise']"),
+         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise', 'ddpg_robust']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
         ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
