@@ -189,9 +189,11 @@ def test_a_bias_free_actor_is_positively_homogeneous(kind):
         return torch.atanh(snapshot(o) / 10.0)
 
     torch.testing.assert_close(pre_tanh(3 * obs), 3 * pre_tanh(obs), rtol=1e-4, atol=1e-7)
-    if kind == "ddpg":
-        actions = agent.actor(TensorDict({"observation": obs}, [64]))["action"]
-        torch.testing.assert_close(snapshot(obs), actions, rtol=1e-5, atol=1e-6)
+    if kind == "ddpg":  # the snapshot folds the feature scales into its first layer: equal in float64
+        agent.actor.double()
+        obs64 = obs.double()
+        actions = agent.actor(TensorDict({"observation": obs64}, [64]))["action"]
+        torch.testing.assert_close(agent.policy()(obs64), actions, rtol=1e-12, atol=1e-15)
     biased = make_agent(AgentConfig(kind=kind, features="error", obs_scale=(0.01, 0.01, 0.5, 0.5)), 10.0, 2).policy()
     assert not torch.allclose(biased(3 * obs), 3 * biased(obs), rtol=1e-2)
 
