@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 
 from ahc.plant import ActuatorConfig, delay_substeps
-from ahc.sensor import SensorConfig
+from ahc.sensor import SensorConfig, delayed_record
 
 
 def env_sensor_and_drive(sensor: SensorConfig | None, actuator: ActuatorConfig | None, dt: float,
@@ -35,17 +36,14 @@ def env_sensor_and_drive(sensor: SensorConfig | None, actuator: ActuatorConfig |
 
 
 def sensed_record(values: torch.Tensor, sensor: SensorConfig, dt: float) -> torch.Tensor:
-    """values (..., K, channels) on t_k = k dt [s] -> scale * values(t_k - latency_s), interpolated, the
-    first sample held before t_0."""
-    steps = sensor.latency_s / dt
-    if steps == 0:
+    """values (..., K, channels) on t_k = k dt [s] -> scale * values(t_k - latency_s) (`delayed_record`:
+    interpolated, the first sample held before t_0)."""
+    if sensor.latency_s == 0:
         return sensor.scale * values
-    k = values.shape[-2]
-    at = (torch.arange(k, dtype=torch.float64) - steps).clamp(min=0.0)
-    lo = at.floor().long().clamp(max=k - 1)
-    hi = (lo + 1).clamp(max=k - 1)
-    w = (at - lo).to(values.dtype)[:, None]
-    return sensor.scale * (values[..., lo, :] * (1 - w) + values[..., hi, :] * w)
+    k, channels = values.shape[-2:]
+    flat = values.reshape(-1, k, channels).double().cpu().numpy()
+    late = np.stack([delayed_record(flat[..., c], dt, sensor.latency_s) for c in range(channels)], axis=-1)
+    return sensor.scale * torch.as_tensor(late.reshape(values.shape), dtype=values.dtype, device=values.device)
 
 
 class CommandBuffer:
