@@ -174,9 +174,9 @@ class Trainer:
         validation plants, per plant: ``design`` and each drawn one, in the ``plant`` column)."""
         cases = [("design", self.validation, self.winch, self.drive_delay),
                  *((name, exo, draw.params, draw.drive_delay) for name, exo, draw in self.validation_plants)]
-        tables = []
+        tables, policy = [], self.agent.policy()
         for name, exo, plant, delay in cases:
-            rollout = run_actor(self.agent.policy(), exo, plant, self.env_cfg.n_substeps, self.env_cfg.u_max,
+            rollout = run_actor(policy, exo, plant, self.env_cfg.n_substeps, self.env_cfg.u_max,
                                 preview=self.preview, drive=self.env_cfg.observe_drive,
                                 history=self.agent.config.history, design=self.winch, actuator_delay=delay)
             table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, plant,
