@@ -126,6 +126,15 @@ def build_controller(node: Mapping, winch: WinchParams) -> LinearLaw:
     return make(build(config_cls, values, "controller"), winch)
 
 
+def base_law_spec(kind: str, dt: float, u_max: float) -> dict:
+    """The ``controller``-group mapping of a residual policy's base law (``agent.base``): the law's default
+    tuning at the policy's control step dt [s] and bound u_max; `build_controller` builds it, policy.json keeps it."""
+    if kind not in CONTROLLERS:
+        raise ValueError(f"agent.base must be one of {list(CONTROLLERS)}, got {kind!r}")
+    config = dataclasses.replace(CONTROLLERS[kind][0](), dt=float(dt), u_max=float(u_max))
+    return {"kind": kind, **dataclasses.asdict(config)}
+
+
 def build_mpc(node: Mapping, winch: WinchParams) -> ModelPredictiveController:
     """The MPC of ``controller=mpc``: `MPCConfig`'s keys, ``predictor`` a mapping of `ARConfig`'s."""
     values = {k: v for k, v in to_dict(node).items() if k not in RUNNER_KEYS}

@@ -88,7 +88,8 @@ def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
     assert len(validation) == 2 * 2 * 2 and set(validation["heading_deg"]) == {135.0, 90.0}
     best = validation.groupby("frames")["compensation_pct"].mean().idxmax()  # select_on=all: the mean of every run
     meta = json.loads((out / "policy" / "policy.json").read_text())
-    assert meta["frames"] == best and meta["observation"] == {"preview": 0, "drive": True, "history": 3, "width": 18}
+    assert meta["frames"] == best and meta["observation"] == {"preview": 0, "drive": True, "history": 3, "base": False,
+                                                           "width": 18}
     assert meta["onnx"]["n_obs"] == 18 and meta["trained_on"]["kind"] == "random"
     entities = {c.entity_path for c in rr.chunk.RrdReader(out / "learning_curve.rrd").stream()}
     assert {"/validation/moderate/90deg", "/validation/very_rough/135deg", "/learning/reward"} <= entities
@@ -100,6 +101,29 @@ def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
     assert ev.returncode == 0, ev.stderr
     evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
     np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+
+
+def test_a_residual_policy_on_the_lqi_trains_and_is_evaluated_with_its_law(tmp_path):
+    """agent.base=lqi: policy.json records the law (its tuning at the policy's step) and the base channel,
+    the ONNX program takes it, and ahc-evaluate, rebuilding the law from policy.json, reproduces the final
+    numbers; a policy.json whose law is missing is refused."""
+    out = tmp_path / "residual"
+    proc = _train(out, "agent=ddpg_error", "agent.base=lqi", "env.observe_drive=true", "ship.heading_deg=90",
+                  "~sea_state.slight", "~sea_state.rough", "train.sea_state=very_rough", "train.select_on=very_rough")
+    assert proc.returncode == 0, proc.stderr
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["base"]["kind"] == "lqi" and meta["base"]["dt"] == 0.1 and meta["base"]["q_i"] == 1.0e4
+    assert meta["observation"]["base"] and meta["onnx"]["n_obs"] == 7
+    metrics = pd.read_csv(out / "metrics.csv")
+    args = [f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1",
+            "ship.heading_deg=90", "~sea_state.slight", "~sea_state.rough"]
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy", *args)
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+    (out / "policy" / "policy.json").write_text(json.dumps({**meta, "base": None}))
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval2'}", "controller=policy", *args)
+    assert ev.returncode != 0 and "base" in ev.stderr
 
 
 def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):

@@ -9,6 +9,9 @@ AGENTS = ("ddpg", "td3", "sac")
 #: the networks' input features: the observation as it is, or its first two entries replaced by the
 #: compensated motion and its rate, [z_w + z_winch, zdot_w + zdot_winch, z_winch, zdot_winch, ...]
 FEATURES = ("paper", "error")
+#: the classical laws a residual policy can correct (``agent.base``; `ahc.envs.base_law`), at their
+#: controller group's default tuning, designed on the design winch
+BASE_LAWS = ("pd", "feedforward", "lqi", "sliding_mode")
 
 
 @dataclass(frozen=True)
@@ -26,7 +29,10 @@ class AgentConfig:
     history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
     1 = the current one only, the paper);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
-    alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1)."""
+    alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1);
+    base: null, or one of BASE_LAWS: the actor learns a residual on that law's command (DDPG and TD3);
+    actor_warmup: gradient updates in which only the critic learns (the actor as initialised, e.g. a
+    residual ~ 0: the critic first learns the base law's value before the actor follows its gradient)."""
 
     kind: str = "ddpg"
     critic: str = "paper"
@@ -49,12 +55,19 @@ class AgentConfig:
     policy_delay: int = 2
     alpha_init: float = 1.0
     alpha_lr: float = 3e-4
+    base: str | None = None
+    actor_warmup: int = 0
 
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
         if self.features not in FEATURES:
             raise ValueError(f"agent.features must be one of {list(FEATURES)}, got {self.features!r}")
+        if self.base is not None and self.base not in BASE_LAWS:
+            raise ValueError(f"agent.base must be null or one of {list(BASE_LAWS)}, got {self.base!r}")
+        if self.base is not None and self.kind == "sac":
+            raise ValueError("agent.base (a residual on a classical law) needs a deterministic actor: "
+                             f"agent.kind ddpg or td3, got {self.kind!r}")
         v = self.actor_out_init
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")
@@ -68,6 +81,8 @@ class AgentConfig:
                 raise ValueError(f"agent.{key} must be a finite number >= 0, got {v!r}")
         if not (0 < self.tau <= 1 and 0 < self.gamma < 1):
             raise ValueError(f"agent.tau must be in (0, 1] and agent.gamma in (0, 1), got {self.tau}, {self.gamma}")
+        if isinstance(self.actor_warmup, bool) or not (isinstance(self.actor_warmup, int) and self.actor_warmup >= 0):
+            raise ValueError(f"agent.actor_warmup must be an integer >= 0, got {self.actor_warmup!r}")
         for key in ("batch_size", "buffer_size", "policy_delay", "history"):
             v = getattr(self, key)
             if not (isinstance(v, int) and v >= 1):

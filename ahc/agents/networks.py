@@ -2,7 +2,8 @@
 
 Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (and what `ObservationLayout` adds:
 preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) ->
-``TanhModule`` to [-u_max, u_max]. Critic: the observation through a 64-unit branch and the action
+``TanhModule`` to [-u_max, u_max]; with a base law (``layout.base``, `ahc.envs.base_law`) that is a residual
+added to the law's command, the sum clipped to [-u_max, u_max]. Critic: the observation through a 64-unit branch and the action
 through a 32-unit branch, concatenated, then 512 units, then Q (the paper's text); ``critic:
 paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
 """
@@ -18,7 +19,7 @@ from torch import nn
 from torchrl.data import Bounded
 from torchrl.modules import MLP, ProbabilisticActor, TanhModule, TanhNormal, ValueOperator
 
-from ahc.envs.observation import DRIVE_CHANNELS, ObservationLayout
+from ahc.envs.observation import BASE_CHANNELS, DRIVE_CHANNELS, ObservationLayout
 
 #: critic variant -> (state branch, action branch, joint layers)
 CRITICS = {
@@ -32,8 +33,8 @@ class ObservationScale(nn.Module):
     ``features='paper'``: map = identity (the observation as it is); ``'error'``: a frame's first two
     become z_w + z_winch and zdot_w + zdot_winch, the compensated motion and its rate that the reward
     measures. The scale (1 = none) has 4 numbers, one per measurement of [z_w or e, zdot_w or edot,
-    z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two (already fractions
-    of their limits) are not scaled. z and zdot differ by orders of magnitude between sea states and
+    z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two and the base law's
+    command (already fractions of their limits) are not scaled. z and zdot differ by orders of magnitude between sea states and
     the compensated motion is millimetres: a network learns faster on features of order one."""
 
     def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
@@ -45,7 +46,8 @@ class ObservationScale(nn.Module):
         frame = torch.eye(layout.frame)
         if features == "error":
             frame[2, 0] = frame[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
-        frame_scale = torch.cat([scale, scale[2].repeat(layout.preview), torch.ones(DRIVE_CHANNELS * layout.drive)])
+        frame_scale = torch.cat([scale, scale[2].repeat(layout.preview),
+                                 torch.ones(DRIVE_CHANNELS * layout.drive + BASE_CHANNELS * layout.base)])
         self.register_buffer("scale", frame_scale.repeat(layout.history))
         self.register_buffer("map", torch.block_diag(*[frame] * layout.history))
 
@@ -89,17 +91,39 @@ def _actor_mlp(n_obs: int, n_out: int, hidden: Sequence[int], bias: bool, out_in
     return mlp
 
 
+def clip_straight_through(u: torch.Tensor, u_max: float) -> torch.Tensor:
+    """clip(u, -u_max, u_max) whose gradient is that of u: a residual keeps a gradient where the sum it adds to
+    is saturated (the straight-through estimator), so that the actor can learn to leave the rail."""
+    return u + (u.clamp(-u_max, u_max) - u).detach()
+
+
+class ResidualAction(nn.Module):
+    """u = clip(u_max c_base + residual) [u_p]: c_base, the base law's command / u_max, is the observation's
+    last channel (the newest frame's, `ahc.envs.observation`)."""
+
+    def __init__(self, u_max: float):
+        super().__init__()
+        self.u_max = float(u_max)
+
+    def forward(self, residual: torch.Tensor, observation: torch.Tensor) -> torch.Tensor:
+        return clip_straight_through(self.u_max * observation[..., -1:] + residual, self.u_max)
+
+
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
                layout: ObservationLayout = ObservationLayout(), features: str = "paper", bias: bool = True,
                out_init: float | None = None):
     """Deterministic actor: ``observation`` (layout.width) -> ``param`` (MLP) -> ``action`` (TanhModule,
-    [-u_max, u_max])."""
+    [-u_max, u_max]); with ``layout.base`` the TanhModule's output is the ``residual`` and ``action`` its sum
+    with the base law's command (`ResidualAction`)."""
     net = nn.Sequential(ObservationScale(obs_scale, layout, features),
                         _actor_mlp(layout.width, 1, hidden, bias, out_init))
-    return TensorDictSequential(
-        TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
-        TanhModule(in_keys=["param"], out_keys=["action"], low=-u_max, high=u_max),
-    )
+    head = "residual" if layout.base else "action"
+    modules = [TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
+               TanhModule(in_keys=["param"], out_keys=[head], low=-u_max, high=u_max)]
+    if layout.base:
+        modules.append(TensorDictModule(ResidualAction(u_max), in_keys=["residual", "observation"],
+                                        out_keys=["action"]))
+    return TensorDictSequential(*modules)
 
 
 def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
@@ -129,18 +153,20 @@ def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) 
 class DeterministicPolicy(nn.Module):
     """A snapshot of the actor as a plain module: observation (B, n_obs) -> u_p (B, 1) in [-u_max, u_max].
 
-    The same function as the TorchRL actor (feature map, ReLU MLP, then u_max tanh), written as a
+    The same function as the TorchRL actor (feature map, ReLU MLP, then u_max tanh; a residual one adds
+    the base law's command, the observation's last channel, and clips), written as a
     chain of ``addmm`` on copied weights, the feature map folded into the first layer: about twice as
     fast per call as the module tree at small batches (the evaluation's 4-16 envs), free of torchrl
     for export, and unaffected by further training.
     """
 
-    def __init__(self, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor], u_max: float):
+    def __init__(self, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor], u_max: float,
+                 residual: bool = False):
         super().__init__()
         for i, (w, b) in enumerate(zip(weights, biases)):  # buffers w0, b0, w1, ...: x @ w_i + b_i
             self.register_buffer(f"w{i}", w.detach().T.contiguous())
             self.register_buffer(f"b{i}", b.detach().clone())
-        self.n_layers, self.u_max = len(weights), float(u_max)
+        self.n_layers, self.u_max, self.residual = len(weights), float(u_max), bool(residual)
 
     @classmethod
     def from_actor(cls, actor: TensorDictSequential, u_max: float) -> "DeterministicPolicy":
@@ -150,7 +176,7 @@ class DeterministicPolicy(nn.Module):
         biases = [m.weight.new_zeros(len(m.weight)) if m.bias is None else m.bias for m in linears]
         weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
         weights[0] = weights[0] @ net[0].input_matrix().T  # the feature map folded into the first layer
-        return cls(weights, biases, u_max)
+        return cls(weights, biases, u_max, residual=isinstance(getattr(actor[-1], "module", None), ResidualAction))
 
     @property
     def n_inputs(self) -> int:
@@ -163,4 +189,7 @@ class DeterministicPolicy(nn.Module):
             h = torch.addmm(buffers[f"b{i}"], h, buffers[f"w{i}"])
             if i < self.n_layers - 1:
                 h = h.relu()
-        return self.u_max * torch.tanh(h)
+        u = self.u_max * torch.tanh(h)
+        if self.residual:  # the base law's command, the observation's last channel, plus the residual
+            u = (u + self.u_max * observation[..., -1:]).clamp(-self.u_max, self.u_max)
+        return u

@@ -35,11 +35,13 @@ class Agent:
 
     def update(self, batch) -> dict[str, float]:
         """One gradient step of the critic (and of the actor: every step for DDPG, every
-        ``policy_delay`` steps for TD3), then the soft target update. The actor's loss uses detached
-        critic parameters, so both losses backpropagate together before either optimiser steps."""
+        ``policy_delay`` steps for TD3, none in the first ``actor_warmup`` updates), then the soft target
+        update. The actor's loss uses detached critic parameters, so both losses backpropagate together
+        before either optimiser steps."""
         losses = self.loss(batch)
         critic_loss = losses["loss_value"] if self.config.kind == "ddpg" else losses["loss_qvalue"]
-        actor_step = self.config.kind != "td3" or self.updates % self.config.policy_delay == 0
+        cadence = self.config.kind != "td3" or self.updates % self.config.policy_delay == 0
+        actor_step = cadence and self.updates >= self.config.actor_warmup
         optims = [self.critic_optim, self.actor_optim] + ([self.alpha_optim] if self.alpha_optim else [])
         for optim in optims:
             optim.zero_grad(set_to_none=True)
@@ -52,6 +54,7 @@ class Agent:
             self.alpha_optim.step()
         if actor_step:
             self.actor_optim.step()
+        if cadence:
             self.target_updater.step()
         self.updates += 1
         return {k: float(v.detach()) for k, v in losses.items() if k.startswith("loss")}

@@ -27,7 +27,9 @@ from torchrl.envs import Compose, InitTracker, TransformedEnv
 
 from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
+from ahc.controllers.law import LinearLaw
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.base_law import BaseLawObservation
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.heave_estimate import KalmanHeaveObservation
 from ahc.envs.observation import history_transform
@@ -124,7 +126,7 @@ class Trainer:
         settle_s: float = 0.0, tracking: LoggerConfig = LoggerConfig(), run_name: str | None = None,
         estimator: KalmanHeaveEstimator | None = None, sensor: SensorConfig | None = None,
         actuator: ActuatorConfig | None = None, plants: PlantDistribution | None = None,
-        validation_plants: Sequence[tuple[str, Exogenous, PlantDraw]] = (),
+        validation_plants: Sequence[tuple[str, Exogenous, PlantDraw]] = (), base_law: LinearLaw | None = None,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
@@ -135,6 +137,7 @@ class Trainer:
         self.sensor, self.drive_delay = env_sensor_and_drive(sensor, actuator, env_cfg.dt, env_cfg.n_substeps)
         self.actuator, self.plants = actuator, plants  # plants: each episode's drawn winch and delays
         self.validation_plants = tuple(validation_plants)  # (name, its held-out histories as sensed, plant)
+        self.base_law = base_law  # the classical law a residual actor corrects (agent.base), on the design winch
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
@@ -165,6 +168,8 @@ class Trainer:
         transforms = [InitTracker()]  # is_init: the OU noise restarts with each episode
         if self.estimator is not None:  # before the history: the frames stack the estimates
             transforms.append(KalmanHeaveObservation(self.estimator, self.env_cfg.episode_steps))
+        if self.base_law is not None:  # after the estimator (the law sees the estimate), before the history
+            transforms.append(BaseLawObservation(self.base_law, self.env_cfg.u_max))
         if self.agent.config.history > 1:
             transforms.append(history_transform(self.agent.config.history))
         return TransformedEnv(env, Compose(*transforms) if len(transforms) > 1 else transforms[0])
@@ -178,7 +183,8 @@ class Trainer:
         for name, exo, plant, delay in cases:
             rollout = run_actor(policy, exo, plant, self.env_cfg.n_substeps, self.env_cfg.u_max,
                                 preview=self.preview, drive=self.env_cfg.observe_drive,
-                                history=self.agent.config.history, design=self.winch, actuator_delay=delay)
+                                history=self.agent.config.history, design=self.winch, actuator_delay=delay,
+                                base=self.base_law)
             table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, plant,
                                   self.env_cfg.u_max, self.settle_s)
             if self.validation_plants:

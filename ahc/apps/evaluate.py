@@ -131,9 +131,13 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
         # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
         name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN)
                                       else str(meta.get("agent", "policy")))
+        base = None if meta.get("base") is None else build_controller(meta["base"], winch)  # a residual's law
+        if layout.base != (base is not None):
+            raise ValueError(f"{path}: policy.json's observation has base={layout.base} but its 'base' law is "
+                             f"{meta.get('base')!r}")
         run = lambda exo, delay: run_actor(  # noqa: E731
             policy, exo, plant, steps, u_max, preview=preview, drive=layout.drive, history=layout.history,
-            design=winch, actuator_delay=delay)
+            design=winch, actuator_delay=delay, base=base)
     h = dt / steps
     delay_substeps(sensor.latency_s, h, "sensor.latency_s")
     delay = delay_substeps(actuator.latency_s, h, "actuator.latency_s")

@@ -29,8 +29,8 @@ from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.pool import training_pool
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
-    build, build_disturbance, build_env_config, build_headings, build_heave_model, build_noise, build_oracle,
-    build_preview, build_sea_states, build_seeds, build_winch, to_dict,
+    base_law_spec, build, build_controller, build_disturbance, build_env_config, build_headings, build_heave_model,
+    build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
@@ -128,14 +128,17 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     atomic_write_csv(out / "pool.csv", pool_rows)
     print(f"training pool: {train_cfg.pool_records} histories of {train_cfg.pool_duration:g} s "
           f"({train_seas.kind}) synthesised in {pool_rows.attrs['synthesis_s']:.1f} s; {out / 'pool.csv'}")
-    layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history)
+    base_spec = None if agent_cfg.base is None else base_law_spec(agent_cfg.base, env_cfg.dt, env_cfg.u_max)
+    base_law = None if base_spec is None else build_controller(base_spec, winch)  # on the design winch
+    layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history,
+                               base=base_law is not None)
     agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout)
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
             "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator),
             "sensor": {"latency_s": sensor.latency_s, "scale": sensor.scale}, "actuator": dataclasses.asdict(actuator),
-            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}}
+            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}, "base": base_spec}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     n_plants = cfg.validation.get("plants", 0)
@@ -160,7 +163,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         noise=noise, disturbance=dist, resume_path=resume_path,
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
         tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
-        plants=plants, validation_plants=validation_plants,
+        plants=plants, validation_plants=validation_plants, base_law=base_law,
     )
     failed = True
     try:
@@ -173,7 +176,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         policy, _ = load_policy(out / "policy")
         exo = held_out(cfg.final, "final")
         rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
-                            drive=env_cfg.observe_drive, history=agent_cfg.history, actuator_delay=drive_delay)
+                            drive=env_cfg.observe_drive, history=agent_cfg.history, actuator_delay=drive_delay,
+                            base=base_law)
         name = agent_cfg.kind if estimator.kind == "none" else f"{agent_cfg.kind}+{estimator.kind}"  # as ahc-evaluate
         table = metrics_table(exo, signals(exo, rollout), name, Scenario(), winch, env_cfg.u_max, settle_s)
         table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)

@@ -35,9 +35,15 @@ class LinearLawModule(nn.Module):
         for key in ("A", "B", "C", "D", "F", "b0", "switch_state", "switch_meas"):
             self.register_buffer(key, torch.as_tensor(getattr(law, key), **kw))
 
-    def forward(self, observation, reference, winch_state, state=None):
-        y = torch.cat([observation, reference, winch_state[..., :2]], dim=-1).to(self.D.dtype)
-        law = self.law
+    @staticmethod
+    def measurements(observation, reference, winch_state) -> torch.Tensor:
+        """The law's y (B, M) (`ahc.controllers.law.MEASUREMENTS`): the observation's first 4 channels (its
+        measurements), the reference and the winch's x_p and dp."""
+        return torch.cat([observation[..., :4], reference, winch_state[..., :2]], dim=-1)
+
+    def command(self, y: torch.Tensor, state: torch.Tensor | None = None) -> torch.Tensor:
+        """u_k (B,) of measurements y (B, M) and law state (B, n), clipped to +-u_max."""
+        law, y = self.law, y.to(self.D.dtype)
         v = y @ self.D + law.u0
         sig = y @ self.switch_meas
         if state is not None:
@@ -45,12 +51,19 @@ class LinearLawModule(nn.Module):
             sig = sig + state @ self.switch_state
         if law.switch_gain:
             v = v + law.switch_gain * (sig / law.switch_width).clamp(-1.0, 1.0)
-        u = v.clamp(-law.u_max, law.u_max)
+        return v.clamp(-law.u_max, law.u_max)
+
+    def advance(self, state: torch.Tensor, y: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
+        """s_{k+1} (B, n) from s_k, y_k and the command u_k (B,) applied over the step."""
+        return state @ self.A.T + y.to(self.D.dtype) @ self.B.T + u[..., None] * self.F + self.b0
+
+    def forward(self, observation, reference, winch_state, state=None):
+        y = self.measurements(observation, reference, winch_state)
+        u = self.command(y, None if state is None else state.to(self.D.dtype))
         action = u[..., None].to(observation.dtype)
         if state is None:
             return action
-        nxt = state @ self.A.T + y @ self.B.T + u[..., None] * self.F + self.b0
-        return action, nxt.to(state.dtype)
+        return action, self.advance(state.to(self.D.dtype), y, u).to(state.dtype)
 
 
 def controller_policy(law: LinearLaw, dtype: torch.dtype = torch.float32) -> TensorDictModule:

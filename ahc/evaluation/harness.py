@@ -223,6 +223,7 @@ def run_actor(
     actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
     u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
     drive: bool = False, history: int = 1, design: WinchParams | None = None, actuator_delay: int = 0,
+    base: LinearLaw | None = None,
 ) -> Rollout:
     """The closed loop of a plain module observation (B, n_obs) -> u_p (B, 1) (a trained actor) at
     exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
@@ -231,12 +232,14 @@ def run_actor(
     drive's signals, and ``history`` frames stacked as `ahc.envs.observation` lays out) without its
     per-step TensorDict overhead. An actor whose input width (``n_inputs``) differs from that layout is
     refused. winch: the plant simulated; design (default: the plant): the model whose x_p_max and rope
-    speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash."""
+    speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash; base: the law
+    whose command a residual policy corrects (`ahc.envs.base_law`, the same recursion), designed on ``design``."""
+    from ahc.controllers.policy import LinearLawModule
     from ahc.plant import CommandQueue
     from ahc.winch import WinchStepper
 
     steps = preview.steps if preview is not None else 0
-    layout = ObservationLayout(preview=steps, drive=drive, history=history)
+    layout = ObservationLayout(preview=steps, drive=drive, history=history, base=base is not None)
     needs = getattr(actor, "n_inputs", layout.width)
     if needs != layout.width:
         raise ValueError(f"the policy takes {needs} inputs but this evaluation gives it {layout.describe()}: "
@@ -267,6 +270,14 @@ def run_actor(
         rope[2, 1] = 1.0 / (design or winch).max_rope_speed
         offset = torch.cat([offset, torch.zeros(k, b, 2, dtype=dtype)], dim=-1)
         select = torch.cat([select, rope], dim=1)
+    if base is not None:  # u_base / u_max, set below
+        if not math.isclose(base.dt, exo.dt, rel_tol=1e-9):
+            raise ValueError(f"base law {base.name} runs at dt = {base.dt} s but the signals are at {exo.dt} s")
+        offset = torch.cat([offset, torch.zeros(k, b, 1, dtype=dtype)], dim=-1)
+        select = torch.cat([select, torch.zeros(4, 1, dtype=dtype)], dim=1)
+        law = LinearLawModule(base, torch.float64)
+        law_state = torch.zeros(b, max(base.n_states, 1), dtype=torch.float64)
+        reference = torch.stack([r, rd], dim=-1)  # (k, b, 2)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
     x = torch.zeros(b, 4, dtype=dtype)
     states = torch.empty(k, b, 4, dtype=dtype)
@@ -279,12 +290,17 @@ def run_actor(
         obs = torch.addmm(offset[i], x, select)
         if drive:
             obs[:, swash] = x[:, 0].clamp(-lim, lim) / scale
+        if base is not None:
+            y = LinearLawModule.measurements(obs, reference[i], x).double()
+            obs[:, -1] = (law.command(y, law_state if base.n_states else None) / u_max).to(dtype)
         if history > 1:
             frames = (obs[:, None].repeat(1, history, 1) if frames is None
                       else torch.cat([frames[:, 1:], obs[:, None]], 1))
             obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
         actions[i] = u
+        if base is not None and base.n_states:
+            law_state = law.advance(law_state, y, u.double())
         x = stepper.step(x, sent(u), None if d is None else d[i])
     return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
 

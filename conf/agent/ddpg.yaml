@@ -4,7 +4,9 @@
 # (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none);
 # actor_bias: false gives a bias-free (positively homogeneous) actor; actor_out_init: the output layer's
 # initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); history: observation frames the networks
-# see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper).
+# see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); base: null, or a classical
+# law (pd | feedforward | lqi | sliding_mode) whose command the actor corrects (a residual policy);
+# actor_warmup: gradient updates in which only the critic learns.
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -26,3 +28,5 @@ noise_clip: 0.5
 policy_delay: 2
 alpha_init: 1.0
 alpha_lr: 3.0e-4
+base: null
+actor_warmup: 0
