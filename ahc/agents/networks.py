@@ -3,8 +3,8 @@
 Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (and what `ObservationLayout` adds:
 preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) ->
 ``TanhModule`` to [-u_max, u_max]; with a base law (``layout.base``, `ahc.envs.base_law`) that is a residual
-added to the law's command, the sum clipped to [-u_max, u_max]. Critic: the observation through a 64-unit branch and the action
-through a 32-unit branch, concatenated, then 512 units, then Q (the paper's text); ``critic:
+added to the law's command, the sum clipped to [-u_max, u_max]. Critic: the observation through a 64-unit
+branch and the action through a 32-unit branch, concatenated, then 512 units, then Q (the paper's text); ``critic:
 paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
 """
 
@@ -34,8 +34,9 @@ class ObservationScale(nn.Module):
     become z_w + z_winch and zdot_w + zdot_winch, the compensated motion and its rate that the reward
     measures. The scale (1 = none) has 4 numbers, one per measurement of [z_w or e, zdot_w or edot,
     z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two and the base law's
-    command (already fractions of their limits) are not scaled. z and zdot differ by orders of magnitude between sea states and
-    the compensated motion is millimetres: a network learns faster on features of order one."""
+    command (already fractions of their limits) are not scaled. z and zdot differ by orders of magnitude
+    between sea states and the compensated motion is millimetres: a network learns faster on features of
+    order one."""
 
     def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
                  features: str = "paper"):
