@@ -8,7 +8,8 @@ sub-steps each) through the TorchRL ``EnvBase.step`` API with uniform random act
 setting), so resets are cheap and excluded from the timed loop; the env computes its steps with
 its default kernel (numba on CPU), and the B = 8192 figure is repeated with env.kernel=torch.
 The training setting (B = 8, one 3000-step episode with the paper's high noise on the heave channels) is
-timed raw and behind the Kalman estimator's transform (`ahc-train estimator=kalman`; its fits included).
+timed raw and behind the Kalman estimator's transform (`ahc-train estimator=kalman`; its fits included),
+and (noise-free) with each env on its own drawn plant (`ahc-train train_plant=robust`, the torch path).
 The baseline steps the same winch over 0.1 s with scipy.integrate.solve_ivp (RK45, default
 tolerances) per step, as the paper's code does. The last line is
 speedup_vs_solve_ivp = (B = 8192 steps/s) / (solve_ivp steps/s).
@@ -31,16 +32,18 @@ from ahc.estimation import EstimatorConfig, KalmanHeaveEstimator
 from ahc.ocean.rao import load_rao
 from ahc.ocean.ship_motion import WinchHeaveModel
 from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.plant.distribution import PlantDistribution
 from ahc.signals import PAPER_NOISE, BandLimitedSignal
 from ahc.winch import WinchParams
 from ahc.winch.model import continuous_matrices
 
 
 def env_steps_per_s(batch: int, steps: int, heave: RecordedHeave, kernel: str = "auto",
-                    estimator: EstimatorConfig | None = None) -> float:
-    """With ``estimator``: the high noise on the heave channels, through the estimator's transform."""
+                    estimator: EstimatorConfig | None = None, plants: PlantDistribution | None = None) -> float:
+    """With ``estimator``: the high noise on the heave channels, through the estimator's transform; with
+    ``plants``: each env's winch drawn from them."""
     if estimator is None:
-        env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel), batch_size=batch, seed=0)
+        env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel), batch_size=batch, seed=0, plants=plants)
     else:
         noise = PAPER_NOISE["high"]
         env = HeaveCompensationEnv(heave, EnvConfig(kernel=kernel, noise_on="heave"), batch_size=batch, seed=0,
@@ -97,6 +100,9 @@ def main() -> None:
         r = env_steps_per_s(8, episode - 10, heave, estimator=estimator)
         print(f"B=    8, {episode} steps, high noise on the heave, {'estimator=kalman' if estimator else 'raw':16s}: "
               f"{r:,.0f} env steps/s")
+    robust = PlantDistribution("random", {"m": [250.0, 10000.0], "K_oil": [5e8, 2e9], "T_w": [0.5, 2.0]})
+    r = env_steps_per_s(8, episode - 10, heave, plants=robust)
+    print(f"B=    8, {episode} steps, each env on its own drawn plant (train_plant=robust): {r:,.0f} env steps/s")
     print(f"speedup_vs_solve_ivp={rate / baseline:.0f}")
 
 

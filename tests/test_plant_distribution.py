@@ -17,7 +17,8 @@ from ahc.ocean.spectra import PAPER_SEA_STATES
 from ahc.plant import ActuatorConfig
 from ahc.plant.distribution import PlantDistribution, build_plant_distribution
 from ahc.sensor import SensorConfig, sensed_heave
-from ahc.winch import WinchParams
+from ahc.envs.plant_bank import PlantBank
+from ahc.winch import WinchParams, WinchStepper
 
 DT, N, STEPS, B = 0.1, 10, 150, 4
 
@@ -78,6 +79,28 @@ def test_each_env_runs_its_own_drawn_plant_sensor_and_drive():
         nominal = run_actor(actor, exo, WinchParams(), N, 10.0, dtype=torch.float64,
                             actuator_delay=draw.drive_delay).states
         assert np.abs(states[i:i + 1] - nominal).max() > 1e-4  # its own plant, not the design model
+
+
+@pytest.mark.parametrize("per_substep", [False, True])
+@pytest.mark.parametrize("disturbed", [False, True])
+def test_the_banks_batched_step_is_each_plants_own_stepper(per_substep, disturbed):
+    """One batched step of six drawn plants equals each plant's `WinchStepper.step`, for a held command or one
+    per sub-step, with and without a held disturbance, from states at and beyond the swash's bound."""
+    dist = PlantDistribution("random", {"m": [250.0, 10000.0], "T_w": [0.3, 3.0], "K_oil": [5e8, 2e9],
+                                        "k_1p": [0.0, 1e-10]})
+    bank = PlantBank(dist, WinchParams(), SensorConfig(), ActuatorConfig(), DT, N, 6, torch.float64)
+    bank.restart(torch.arange(6), torch.Generator().manual_seed(3))
+    g = torch.Generator().manual_seed(4)
+    x = torch.randn(6, 4, generator=g, dtype=torch.float64)
+    x[:, 0] = torch.tensor([-1.3, -1.0, -0.2, 0.4, 1.0, 1.2])  # x_p at and past +-x_p_max
+    u = 12 * torch.randn((6, N) if per_substep else (6,), generator=g, dtype=torch.float64)
+    d = torch.randn(6, generator=g, dtype=torch.float64) if disturbed else None
+    got = bank.step(x, u, d)
+    for i, draw in enumerate(bank.draws):
+        own = WinchStepper(draw.params, DT, N, dtype=torch.float64).step(x[i:i + 1], u[i:i + 1],
+                                                                         None if d is None else d[i:i + 1])
+        torch.testing.assert_close(got[i:i + 1], own, rtol=0, atol=1e-12)
+    assert len({d.params.m for d in bank.draws}) == 6
 
 
 @pytest.mark.parametrize("node, message", [

@@ -1,6 +1,7 @@
 """Robust training's plants in the env: each env's own winch, sensor and drive delay, drawn from a
 `ahc.plant.distribution.PlantDistribution` at each of its resets, and stepped with its own exact
-`WinchStepper` (one small step per env: the compiled kernel holds one winch for the batch)."""
+`WinchStepper`'s exact maps, stacked: one batched step for all the envs' plants (the compiled kernel holds
+one winch for the batch)."""
 
 from __future__ import annotations
 
@@ -24,8 +25,14 @@ class PlantBank:
         longest = distribution.max_drive_delay_s
         self.max_drive_delay = delay_substeps(actuator.latency_s if longest is None else longest, self.substep_s,
                                               "train_plant.actuator_latency_s")
-        self.steppers: list[WinchStepper | None] = [None] * batch
         self.draws: list[PlantDraw | None] = [None] * batch
+        kw = dict(dtype=dtype, device=device)
+        # per env: the swash's sub-step law (a, b, bound), PG (n, 2) of its held-command step, and the held
+        # step's feature-major maps x' = c + W_x x + W_p p + W_d d (`WinchStepper.held_maps`)
+        self._a, self._b, self._lim = (torch.zeros(batch, **kw) for _ in range(3))
+        self._PG = torch.zeros(batch, n_substeps, 2, **kw)
+        self._W_x, self._W_p = torch.zeros(batch, 4, 4, **kw), torch.zeros(batch, 4, n_substeps, **kw)
+        self._W_d, self._c = torch.zeros(batch, 4, **kw), torch.zeros(batch, 4, **kw)
 
     @property
     def draws_sensor(self) -> bool:
@@ -36,12 +43,28 @@ class PlantBank:
         """Draw envs ``ids``' plants for their next episode."""
         draws = self.distribution.draw(len(ids), self.design, self.sensor, self.actuator, self.substep_s, generator)
         for i, draw in zip(ids.tolist(), draws):
-            self.steppers[i] = WinchStepper(draw.params, self.dt, self.n, dtype=self.dtype, device=self.device,
-                                            check_finite=False)
+            stepper = WinchStepper(draw.params, self.dt, self.n, dtype=self.dtype, device=self.device,
+                                   check_finite=False)
+            PG, W_x, W_p, W_d, c = stepper.held_maps()
+            law = stepper.substep_matrices()
+            self._a[i], self._b[i], self._lim[i] = law["a"], law["b"], law["x_p_max"]
+            self._PG[i], self._W_x[i], self._W_p[i], self._W_d[i], self._c[i] = PG, W_x, W_p, W_d[:, 0], c[:, 0]
             self.draws[i] = draw
         return draws
 
     def step(self, x: torch.Tensor, u: torch.Tensor, d: torch.Tensor | None) -> torch.Tensor:
-        """x (B, 4) a step on, each env on its own plant; u (B,) or (B, n_substeps); d (B,) or None."""
-        return torch.cat([s.step(x[i:i + 1], u[i:i + 1], None if d is None else d[i:i + 1])
-                          for i, s in enumerate(self.steppers)])
+        """x (B, 4) a step on, each env on its own plant (`WinchStepper.step`'s arithmetic, batched over the
+        plants); u (B,) held or (B, n_substeps) one command per sub-step; d (B,) held or None."""
+        lim = self._lim[:, None]
+        p0 = torch.maximum(torch.minimum(x[:, :1], lim), -lim)
+        if u.dim() == 1:  # p_j = clamp(a^j p0 + (1 - a^j) u): exact, x_p is monotone within a step
+            p = self._PG[..., 0] * p0 + self._PG[..., 1] * u[:, None]
+        else:
+            ps, pj, a, b = [], x[:, 0], self._a, self._b  # as WinchStepper: the recursion clamps each p_j
+            for j in range(self.n):
+                pj = torch.maximum(torch.minimum(a * pj + b * u[:, j], self._lim), -self._lim)
+                ps.append(pj)
+            p = torch.stack(ps, dim=1)
+        p = torch.maximum(torch.minimum(p, lim), -lim)
+        out = self._c + torch.bmm(self._W_x, x[:, :, None])[..., 0] + torch.bmm(self._W_p, p[:, :, None])[..., 0]
+        return out if d is None else out + self._W_d * d[:, None]
