@@ -15,6 +15,7 @@ from tensordict import TensorDict
 
 from ahc.agents import AgentConfig, DeterministicPolicy, load_policy, make_agent
 from ahc.agents.export import export_policy
+from ahc.envs.observation import ObservationLayout
 
 from conftest import run_app
 
@@ -156,8 +157,12 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["estimator=wiener"], "wiener and lowpass run in ahc-evaluate only"),
     (["estimator=kalman", "+env.noise_on=winch"], "env.noise_on = 'winch' contradicts estimator=kalman"),
     (["+env.noise_on=rope"], "env.noise_on must be one of"),
+    (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.observe_drive=true"],
+     "agent.init_policy = 'builtin:ddpg' has observation"),
+    (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.dt=0.05"], "agent.init_policy = 'builtin:ddpg' has dt"),
+    (["agent.init_policy=builtin:nothing"], "unknown builtin policy 'nothing'"),
 ])
-def test_training_refuses_an_estimator_it_cannot_train_behind(tmp_path, overrides, message):
+def test_training_refuses_what_it_cannot_train(tmp_path, overrides, message):
     proc = _train(tmp_path / "bad", *overrides)
     assert proc.returncode != 0 and message in proc.stderr, proc.stderr
 
@@ -198,6 +203,28 @@ def test_exported_policy_gives_the_actors_actions(tmp_path):
     torch.testing.assert_close(exported(obs), expected, rtol=1e-5, atol=1e-5)
     with pytest.raises(FileNotFoundError, match="controller.path: no policy.pt2"):
         load_policy(tmp_path)
+
+
+def test_init_policy_starts_the_actor_and_its_target_as_the_exported_policy():
+    """agent.init_policy: the shipped ddpg's function (its exported program) in the TorchRL actor, the
+    target actor and the snapshot, on observations of every sea's size; another layout or biases refused."""
+    policy, _ = load_policy("builtin:ddpg")
+    cfg = AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), gamma=0.95, actor_bias=False)
+    agent = make_agent(cfg, 10.0, 2, init_policy=policy)
+    obs = torch.randn(256, 4, generator=torch.Generator().manual_seed(0)) * torch.tensor([0.3, 0.3, 1.0, 1.0])
+    with torch.no_grad():
+        expected = policy(obs)
+        actor = agent.actor(TensorDict({"observation": obs}, [256]))["action"]
+        with agent.loss.target_actor_network_params.to_module(agent.loss.actor_network):
+            target = agent.loss.actor_network(TensorDict({"observation": obs}, [256]))["action"]
+    assert expected.abs().max() > 1.0  # the policy acts: not a zero function matched by a zero actor
+    for got in (actor, target, agent.policy()(obs)):
+        torch.testing.assert_close(got, expected, rtol=1e-4, atol=1e-5)
+    with pytest.raises(ValueError, match="agent.init_policy: layer 0"):
+        make_agent(cfg, 10.0, 2, layout=ObservationLayout(drive=True), init_policy=policy)
+    with pytest.raises(ValueError, match="agent.init_policy: the policy's actor has biases"):
+        biased = make_agent(AgentConfig(obs_scale=(0.3, 0.3, 0.5, 0.5)), 10.0, 2).policy()
+        make_agent(cfg, 10.0, 2, init_policy=biased)
 
 
 @pytest.mark.parametrize("kind", ["ddpg", "sac"])

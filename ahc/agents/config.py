@@ -32,7 +32,9 @@ class AgentConfig:
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1);
     base: null, or one of BASE_LAWS: the actor learns a residual on that law's command (DDPG and TD3);
     actor_warmup: gradient updates in which only the critic learns (the actor as initialised, e.g. a
-    residual ~ 0: the critic first learns the base law's value before the actor follows its gradient)."""
+    residual ~ 0: the critic first learns the base law's value before the actor follows its gradient);
+    init_policy: null, or a policy folder (``builtin:<name>`` or a path, as ``controller.path``) whose
+    actor the training starts from (fine-tuning; its observation layout, step and bound must be this run's)."""
 
     kind: str = "ddpg"
     critic: str = "paper"
@@ -57,12 +59,15 @@ class AgentConfig:
     alpha_lr: float = 3e-4
     base: str | None = None
     actor_warmup: int = 0
+    init_policy: str | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
             raise ValueError(f"agent.kind must be one of {list(AGENTS)}, got {self.kind!r}")
         if self.features not in FEATURES:
             raise ValueError(f"agent.features must be one of {list(FEATURES)}, got {self.features!r}")
+        if self.init_policy is not None and not (isinstance(self.init_policy, str) and self.init_policy):
+            raise ValueError(f"agent.init_policy must be null or a policy folder, got {self.init_policy!r}")
         if self.base is not None and self.base not in BASE_LAWS:
             raise ValueError(f"agent.base must be null or one of {list(BASE_LAWS)}, got {self.base!r}")
         if self.base is not None and self.kind == "sac":

@@ -194,3 +194,30 @@ class DeterministicPolicy(nn.Module):
         if self.residual:  # the base law's command, the observation's last channel, plus the residual
             u = (u + self.u_max * observation[..., -1:]).clamp(-self.u_max, self.u_max)
         return u
+
+
+@torch.no_grad()
+def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str = "agent.init_policy") -> None:
+    """Start ``actor`` (from `make_actor`) as an exported policy (`DeterministicPolicy`'s buffers w0, b0, ...):
+    the feature map folded into its first layer is unfolded again, so the actor computes the policy's
+    function. Refused, naming ``name``, where the layers' shapes, the biases or the residual head differ."""
+    net = actor[0].module
+    linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
+    buffers = dict(policy.named_buffers())
+    weights = [buffers.get(f"w{i}") for i in range(len(linears))]
+    if any(w is None for w in weights) or f"w{len(linears)}" in buffers:
+        raise ValueError(f"{name}: the policy has {sum(k.startswith('w') for k in buffers)} layers, this actor "
+                         f"{len(linears)}")
+    unfold = torch.linalg.inv(net[0].input_matrix().double())  # features = obs @ M: W0 obs-form = M^-1 w0
+    for i, (layer, w) in enumerate(zip(linears, weights)):
+        if i == 0 and w.shape[0] == unfold.shape[0]:
+            w = (unfold @ w.double()).to(layer.weight.dtype)
+        if tuple(w.T.shape) != tuple(layer.weight.shape):
+            raise ValueError(f"{name}: layer {i} is {tuple(w.T.shape)} in the policy but {tuple(layer.weight.shape)} "
+                             "in this actor (its observation layout or hidden sizes differ)")
+        b = buffers[f"b{i}"]
+        if layer.bias is None and bool(b.abs().max() > 0):
+            raise ValueError(f"{name}: the policy's actor has biases, this one none (agent.actor_bias)")
+        layer.weight.copy_(w.T)
+        if layer.bias is not None:
+            layer.bias.copy_(b)

@@ -12,7 +12,7 @@ from torchrl.modules import AdditiveGaussianModule, OrnsteinUhlenbeckProcessModu
 from torchrl.objectives import DDPGLoss, SACLoss, SoftUpdate, TD3Loss
 
 from ahc.agents.config import AgentConfig
-from ahc.agents.networks import DeterministicPolicy, make_actor, make_critic, make_sac_actor
+from ahc.agents.networks import DeterministicPolicy, load_actor_weights, make_actor, make_critic, make_sac_actor
 from ahc.envs.observation import ObservationLayout
 
 
@@ -65,14 +65,19 @@ class Agent:
 
 
 def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu",
-               layout: ObservationLayout = ObservationLayout()) -> Agent:
+               layout: ObservationLayout = ObservationLayout(), init_policy: torch.nn.Module | None = None) -> Agent:
     """The agent of ``cfg`` for observations laid out as ``layout`` (the 4 measurements, a heave preview's,
-    the drive's, frames of history). The Adam optimisers are fused (one kernel per step for all
-    parameters: 20-25 % off an update on CPU)."""
+    the drive's, frames of history); its actor (and target actor) start as ``init_policy`` if given (an
+    exported deterministic policy, `load_actor_weights`). The Adam optimisers are fused (one kernel per
+    step for all parameters: 20-25 % off an update on CPU)."""
     spec = Bounded(-u_max, u_max, shape=(1,))
     make = make_sac_actor if cfg.kind == "sac" else make_actor
     actor = make(u_max, cfg.obs_scale, layout=layout, features=cfg.features, bias=cfg.actor_bias,
                  out_init=cfg.actor_out_init)
+    if init_policy is not None:
+        if cfg.kind == "sac":
+            raise ValueError("agent.init_policy starts a deterministic actor: agent.kind ddpg or td3, got 'sac'")
+        load_actor_weights(actor, init_policy)
     critic = make_critic(cfg.critic, u_max, cfg.obs_scale, layout, cfg.features)
     alpha_optim = None
     if cfg.kind == "sac":  # the actor samples its own exploration

@@ -26,6 +26,7 @@ from omegaconf import DictConfig, OmegaConf
 from torchrl.checkpoint import resolve_checkpoint_path, resume_config
 
 from ahc.agents import AgentConfig, load_policy, make_agent
+from ahc.agents.export import BUILTIN
 from ahc.agents.pool import training_pool
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
@@ -49,6 +50,22 @@ from ahc.tracking import build_logger_config, close_logger, final_scalars, log_h
 
 def build_agent_config(node) -> AgentConfig:
     return build(AgentConfig, node, "agent")
+
+
+def initial_policy(path: str | None, env_cfg, layout: ObservationLayout, base_spec: dict | None):
+    """The policy of ``agent.init_policy`` (None: none), refused unless it runs at this run's step, sub-steps
+    and bound, on its observation layout and base law."""
+    if path is None:
+        return None
+    policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
+    theirs = {"dt": meta["dt"], "n_substeps": meta["n_substeps"], "u_max": meta["u_max"],
+              "observation": ObservationLayout.from_meta(meta), "base": meta.get("base")}
+    ours = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "observation": layout,
+            "base": base_spec}
+    for key, value in ours.items():
+        if theirs[key] != value:
+            raise ValueError(f"agent.init_policy = {path!r} has {key} {theirs[key]!r} but this run {value!r}")
+    return policy
 
 
 #: The estimators a policy can train behind (the env's transform, `ahc.envs.heave_estimate`).
@@ -132,13 +149,15 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     base_law = None if base_spec is None else build_controller(base_spec, winch)  # on the design winch
     layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history,
                                base=base_law is not None)
-    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout)
+    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout,
+                       init_policy=initial_policy(agent_cfg.init_policy, env_cfg, layout, base_spec))
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
             "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator),
             "sensor": {"latency_s": sensor.latency_s, "scale": sensor.scale}, "actuator": dataclasses.asdict(actuator),
-            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}, "base": base_spec}
+            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}, "base": base_spec,
+            "init_policy": agent_cfg.init_policy}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     n_plants = cfg.validation.get("plants", 0)

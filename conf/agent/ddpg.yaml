@@ -6,7 +6,8 @@
 # initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); history: observation frames the networks
 # see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); base: null, or a classical
 # law (pd | feedforward | lqi | sliding_mode) whose command the actor corrects (a residual policy);
-# actor_warmup: gradient updates in which only the critic learns.
+# actor_warmup: gradient updates in which only the critic learns; init_policy: null or a policy folder
+# (builtin:<name> or a path) whose actor the training starts from (fine-tuning).
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -30,3 +31,4 @@ alpha_init: 1.0
 alpha_lr: 3.0e-4
 base: null
 actor_warmup: 0
+init_policy: null
