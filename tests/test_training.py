@@ -159,7 +159,8 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["+env.noise_on=rope"], "env.noise_on must be one of"),
     (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.observe_drive=true"],
      "agent.init_policy = 'builtin:ddpg' has observation"),
-    (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.dt=0.05"], "agent.init_policy = 'builtin:ddpg' has dt"),
+    (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.dt=0.05"],
+     "agent.init_policy = 'builtin:ddpg' has dt"),
     (["agent.init_policy=builtin:nothing"], "unknown builtin policy 'nothing'"),
 ])
 def test_training_refuses_what_it_cannot_train(tmp_path, overrides, message):
