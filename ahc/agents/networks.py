@@ -200,7 +200,7 @@ class DeterministicPolicy(nn.Module):
 def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str = "agent.init_policy") -> None:
     """Start ``actor`` (from `make_actor`) as an exported policy (`DeterministicPolicy`'s buffers w0, b0, ...):
     the feature map folded into its first layer is unfolded again, so the actor computes the policy's
-    function. Refused, naming ``name``, where the layers' shapes, the biases or the residual head differ."""
+    function. Refused, naming ``name``, where the layers' shapes or the biases differ."""
     net = actor[0].module
     linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
     buffers = dict(policy.named_buffers())

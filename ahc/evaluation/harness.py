@@ -233,7 +233,8 @@ def run_actor(
     per-step TensorDict overhead. An actor whose input width (``n_inputs``) differs from that layout is
     refused. winch: the plant simulated; design (default: the plant): the model whose x_p_max and rope
     speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash; base: the law
-    whose command a residual policy corrects (`ahc.envs.base_law`, the same recursion), designed on ``design``."""
+    whose command a residual policy corrects (`ahc.envs.base_law`, the same recursion; the caller builds it on
+    the design model)."""
     from ahc.controllers.policy import LinearLawModule
     from ahc.plant import CommandQueue
     from ahc.winch import WinchStepper
