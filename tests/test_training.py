@@ -112,6 +112,8 @@ def test_a_residual_policy_on_the_lqi_trains_and_is_evaluated_with_its_law(tmp_p
     proc = _train(out, "agent=ddpg_error", "agent.base=lqi", "env.observe_drive=true", "ship.heading_deg=90",
                   "~sea_state.slight", "~sea_state.rough", "train.sea_state=very_rough", "train.select_on=very_rough")
     assert proc.returncode == 0, proc.stderr
+    validation = pd.read_csv(out / "validation.csv")
+    assert sorted(validation["frames"].unique()) == [0, 800, 1600]  # the start (the law) is a candidate
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["base"]["kind"] == "lqi" and meta["base"]["dt"] == 0.1 and meta["base"]["q_i"] == 1.0e4
     assert meta["observation"]["base"] and meta["onnx"]["n_obs"] == 7

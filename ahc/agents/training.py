@@ -6,9 +6,10 @@ replaying a random window of a pool of training histories): extend the replay bu
 ``utd_ratio`` gradient updates per collected transition, log the finished episodes (reward of eq. 26
 and compensation %), and every ``eval_every`` transitions evaluate the deterministic policy on
 held-out histories of every sea state (`ahc.evaluation.harness.run_actor`), keeping the best policy
-by the compensation on ``select_on``. Checkpoints (`torchrl.checkpoint`) hold the networks and their
-targets, optimisers, replay buffer, RNG states and counters, so ``resume`` continues a killed run
-to the same frame and update counts. The env itself is re-seeded on resume (a new episode starts).
+by the compensation on ``select_on`` (with ``evaluate_start``, the actor as it starts, at frame 0, is the
+first candidate). Checkpoints (`torchrl.checkpoint`) hold the networks and their targets, optimisers,
+replay buffer, RNG states and counters, so ``resume`` continues a killed run to the same frame and
+update counts. The env itself is re-seeded on resume (a new episode starts).
 """
 
 from __future__ import annotations
@@ -127,6 +128,7 @@ class Trainer:
         estimator: KalmanHeaveEstimator | None = None, sensor: SensorConfig | None = None,
         actuator: ActuatorConfig | None = None, plants: PlantDistribution | None = None,
         validation_plants: Sequence[tuple[str, Exogenous, PlantDraw]] = (), base_law: LinearLaw | None = None,
+        evaluate_start: bool = False,
     ):
         self.agent, self.cfg, self.env_cfg, self.winch = agent, cfg, env_cfg, winch
         self.preview, self.settle_s = preview, settle_s
@@ -138,6 +140,7 @@ class Trainer:
         self.actuator, self.plants = actuator, plants  # plants: each episode's drawn winch and delays
         self.validation_plants = tuple(validation_plants)  # (name, its held-out histories as sensed, plant)
         self.base_law = base_law  # the classical law a residual actor corrects (agent.base), on the design winch
+        self.evaluate_start = evaluate_start  # validate the actor at frame 0 too (a residual's law, a loaded policy)
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
@@ -249,6 +252,8 @@ class Trainer:
         remaining = self.cfg.total_frames - self.state.frames
         if remaining <= 0:
             return self.state
+        if self.evaluate_start and self.state.frames == 0 and not self.state.validation:
+            self._evaluate_and_select(meta)  # the starting policy is the first candidate
         collector = Collector(
             self._env(), self.agent.exploration, frames_per_batch=self.cfg.frames_per_batch,
             total_frames=remaining, init_random_frames=max(0, self.cfg.init_random_frames - self.state.frames),

@@ -183,6 +183,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
         tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
         plants=plants, validation_plants=validation_plants, base_law=base_law,
+        evaluate_start=base_law is not None or agent_cfg.init_policy is not None,
     )
     failed = True
     try:
