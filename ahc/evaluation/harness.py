@@ -135,8 +135,10 @@ def synthetic_heave(
     delay: float = 0.0, response: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[tuple[str, ...], tuple[int, ...], np.ndarray, np.ndarray]:
     """(sea_states, seeds, z, zdot) for every (sea state, seed), sea states outer, (B, K) at dt [s]:
-    the components of records at record_dt sampled at dt. Each realisation has its own seed, so
-    adding a sea state or a seed does not change the others. delay [s]: the same seas seen that late,
+    the components of records at record_dt sampled at dt. Each realisation has its own seed, from the seed
+    and the sea state's position in ``models``: adding a seed, or a sea state after the others, does not
+    change them; removing or reordering sea states does (``~sea_state.slight`` gives the moderate sea
+    another history). delay [s]: the same seas seen that late,
     z(t_k - delay) (exact); response(omega): through that complex gain (`WinchHeaveModel.sample`)."""
     check_stride(record_dt, dt)
     if not seeds:
