@@ -50,14 +50,18 @@ class BaseOnly(nn.Module):
         return now
 
 
-def test_a_zero_residual_is_the_law_itself_in_the_evaluation():
-    """run_actor with the LQI as base and a zero residual takes the compiled kernel's LQI actions, in seas
-    where the command saturates (beam seas, very rough) and with measurement noise; one step late fails."""
-    exo, law = _exo(noise=PAPER_NOISE["high"]), _lqi()
+@pytest.mark.parametrize("kind", ["lqi", "sliding_mode"])
+def test_a_zero_residual_is_the_law_itself_in_the_evaluation(kind):
+    """run_actor with the LQI (one state) or the sliding-mode law (static) as base and a zero residual takes the
+    compiled kernel's actions of that law, in seas where the command saturates (beam seas, very rough) and with
+    measurement noise; one step late fails."""
+    exo, law = _exo(noise=PAPER_NOISE["high"]), build_controller(base_law_spec(kind, 0.1, U_MAX), WinchParams())
+    assert law.n_states == (1 if kind == "lqi" else 0)
     truth = run_law(law, exo, WinchParams(), 10)
     width = ObservationLayout(base=True).width
     got = run_actor(BaseOnly(width), exo, WinchParams(), 10, U_MAX, base=law, dtype=torch.float64)
-    assert np.abs(truth.actions).max() == pytest.approx(U_MAX)  # the law saturates: its anti-windup acts
+    if kind == "lqi":
+        assert np.abs(truth.actions).max() == pytest.approx(U_MAX)  # the law saturates: its anti-windup acts
     np.testing.assert_allclose(got.actions, truth.actions, atol=1e-8)
     np.testing.assert_allclose(got.states, truth.states, atol=1e-8)
     late = run_actor(BaseOnly(width, lag=1), exo, WinchParams(), 10, U_MAX, base=law, dtype=torch.float64)
@@ -91,10 +95,11 @@ def test_the_anti_windup_sees_the_applied_command():
         s = np.array([law.A @ s[j] + law.B @ y[j] + law.F * u[j] + law.b0 for j in range(len(st))])
 
 
-def test_the_env_transform_gives_the_same_base_command_as_the_evaluation():
+@pytest.mark.parametrize("kind", ["lqi", "sliding_mode"])
+def test_the_env_transform_gives_the_same_base_command_as_the_evaluation(kind):
     """The env with `BaseLawObservation` (and history) under the zero-residual policy takes run_actor's
-    actions, through a partial reset of one env."""
-    exo, law = _exo(60.0), _lqi()
+    actions, through a partial reset of one env (the LQI's state restarts there)."""
+    exo, law = _exo(60.0), build_controller(base_law_spec(kind, 0.1, U_MAX), WinchParams())
     b, k = exo.z.shape
     heave = RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), 0.1, random_window=False)
     env = HeaveCompensationEnv(heave, EnvConfig(episode_steps=k - 1, initial_state="zero", observe_drive=True),
@@ -111,7 +116,8 @@ def test_the_env_transform_gives_the_same_base_command_as_the_evaluation():
     transform = env.transform[0]
     kept = transform.state[1].clone()
     reset = env.reset(td[:, -1]["next"].clone().set("_reset", torch.tensor([[True], [False]])))
-    assert float(transform.state[0, 0]) == 0.0 and torch.equal(transform.state[1], kept)
+    assert transform.state.shape == (b, law.n_states)
+    assert bool((transform.state[0] == 0.0).all()) and torch.equal(transform.state[1], kept)
     assert reset["observation"].shape == (b, width)
 
 

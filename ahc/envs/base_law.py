@@ -30,7 +30,7 @@ class BaseLawObservation(Transform):
         super().__init__(in_keys=[key], out_keys=[key])
         self.law, self.key, self.u_max = law, key, float(u_max)
         self.module = LinearLawModule(law, torch.float64)
-        self.state: torch.Tensor | None = None  # (B, n) s_k
+        self.state: torch.Tensor | None = None  # (B, n) s_k (n = 0: a static law)
         self.y: torch.Tensor | None = None      # (B, M) y_k, kept for the state's update after the step
 
     def _observe(self, td: TensorDictBase, rows: torch.Tensor | None = None) -> TensorDictBase:
@@ -41,7 +41,7 @@ class BaseLawObservation(Transform):
             self.y = y
         else:
             self.y[rows] = y[rows]
-        u = self.module.command(self.y, self.state if self.law.n_states else None)
+        u = self.module.command(self.y, self.state)
         return td.set(self.key, torch.cat([obs, (u / self.u_max)[:, None].to(obs.dtype)], dim=-1))
 
     def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase) -> TensorDictBase:
@@ -49,7 +49,7 @@ class BaseLawObservation(Transform):
         if obs.ndim != 2:
             raise ValueError(f"BaseLawObservation runs on a batch of observations (B, n), got {tuple(obs.shape)}")
         mask = tensordict.get("_reset", None) if tensordict is not None else None
-        batch, n = obs.shape[0], max(self.law.n_states, 1)
+        batch, n = obs.shape[0], self.law.n_states
         if self.state is None or self.state.shape[0] != batch or mask is None:
             self.state, self.y = torch.zeros(batch, n, dtype=torch.float64), None
             return self._observe(tensordict_reset)
@@ -61,8 +61,7 @@ class BaseLawObservation(Transform):
         if self.state is None:
             raise RuntimeError("BaseLawObservation: reset the env before stepping it")
         u = tensordict.get("action")[..., 0].to(torch.float64).clamp(-self.u_max, self.u_max)
-        if self.law.n_states:
-            self.state = self.module.advance(self.state, self.y, u)
+        self.state = self.module.advance(self.state, self.y, u)
         return self._observe(next_tensordict)
 
     def transform_observation_spec(self, observation_spec):

@@ -56,15 +56,15 @@ class PlantBank:
         """x (B, 4) a step on, each env on its own plant (`WinchStepper.step`'s arithmetic, batched over the
         plants); u (B,) held or (B, n_substeps) one command per sub-step; d (B,) held or None."""
         lim = self._lim[:, None]
-        p0 = torch.maximum(torch.minimum(x[:, :1], lim), -lim)
+        p0 = x[:, :1].clamp(-lim, lim)
         if u.dim() == 1:  # p_j = clamp(a^j p0 + (1 - a^j) u): exact, x_p is monotone within a step
             p = self._PG[..., 0] * p0 + self._PG[..., 1] * u[:, None]
         else:
             ps, pj, a, b = [], x[:, 0], self._a, self._b  # as WinchStepper: the recursion clamps each p_j
             for j in range(self.n):
-                pj = torch.maximum(torch.minimum(a * pj + b * u[:, j], self._lim), -self._lim)
+                pj = (a * pj + b * u[:, j]).clamp(-self._lim, self._lim)
                 ps.append(pj)
             p = torch.stack(ps, dim=1)
-        p = torch.maximum(torch.minimum(p, lim), -lim)
+        p = p.clamp(-lim, lim)
         out = self._c + torch.bmm(self._W_x, x[:, :, None])[..., 0] + torch.bmm(self._W_p, p[:, :, None])[..., 0]
         return out if d is None else out + self._W_d * d[:, None]

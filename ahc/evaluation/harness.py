@@ -279,7 +279,7 @@ def run_actor(
         offset = torch.cat([offset, torch.zeros(k, b, 1, dtype=dtype)], dim=-1)
         select = torch.cat([select, torch.zeros(4, 1, dtype=dtype)], dim=1)
         law = LinearLawModule(base, torch.float64)
-        law_state = torch.zeros(b, max(base.n_states, 1), dtype=torch.float64)
+        law_state = torch.zeros(b, base.n_states, dtype=torch.float64)  # n = 0: a static law
         reference = torch.stack([r, rd], dim=-1)  # (k, b, 2)
     net_dtype = next(itertools.chain(actor.parameters(), actor.buffers()), torch.empty(0, dtype=dtype)).dtype
     x = torch.zeros(b, 4, dtype=dtype)
@@ -295,14 +295,14 @@ def run_actor(
             obs[:, swash] = x[:, 0].clamp(-lim, lim) / scale
         if base is not None:
             y = LinearLawModule.measurements(obs, reference[i], x).double()
-            obs[:, -1] = (law.command(y, law_state if base.n_states else None) / u_max).to(dtype)
+            obs[:, -1] = (law.command(y, law_state) / u_max).to(dtype)
         if history > 1:
             frames = (obs[:, None].repeat(1, history, 1) if frames is None
                       else torch.cat([frames[:, 1:], obs[:, None]], 1))
             obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
         actions[i] = u
-        if base is not None and base.n_states:
+        if base is not None:
             law_state = law.advance(law_state, y, u.double())
         x = stepper.step(x, sent(u), None if d is None else d[i])
     return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
