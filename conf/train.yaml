@@ -19,6 +19,7 @@ defaults:
   - preview: none       # perfect | predicted: the agent also observes the future heave (docs/optimal.md)
   - train_seas: fixed   # all_seas: each training history draws its sea and heading (docs/training.md)
   - train_plant: fixed  # robust: each episode draws its payload, oil, swash and delays (docs/robustness.md)
+  - imitation: none     # mpc: DAgger from the MPC before the RL updates (docs/training.md)
   - logger: csv         # the scalars' tracker: csv (<run>/logs) | tensorboard | mlflow | wandb | none
   - _self_
 

@@ -167,6 +167,20 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp
     assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 4
 
 
+def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas(tmp_path):
+    # docs/training.md ("Imitating the MPC"): td3_preview on these 400 s beam seas (seed 0) gives 85.6 / 65.8 % in
+    # the moderate / rough sea against the PD's 79.8 / 58.7 % (on the suite's 10000 s: 0.966-0.996 of the bound)
+    pct = {}
+    for controller in ("pd", "td3_preview"):
+        proc, out = _run(tmp_path, f"controller={controller}", "ship.heading_deg=90", "traces=false", name=controller)
+        assert proc.returncode == 0, proc.stderr
+        table = pd.read_csv(out / "metrics.csv").set_index("sea_state")
+        assert (table["controller"] == controller).all()
+        pct[controller] = table["compensation_pct"]
+    for sea in ("moderate", "rough"):
+        assert pct["td3_preview"][sea] > pct["pd"][sea] + 5
+
+
 @pytest.mark.parametrize(
     "override,message",
     [
@@ -181,7 +195,7 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope",
-         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise', 'ddpg_robust']"),
+         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise', 'ddpg_robust', 'td3_preview']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
         ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "

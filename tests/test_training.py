@@ -129,6 +129,33 @@ def test_a_residual_policy_on_the_lqi_trains_and_is_evaluated_with_its_law(tmp_p
     assert ev.returncode != 0 and "base" in ev.stderr
 
 
+def test_training_after_imitating_the_mpc_starts_from_the_imitated_actor(tmp_path):
+    """imitation=mpc: DAgger's table (the teacher's rollout first, then the actor's), the imitated actor validated
+    at frame 0 as the first candidate, policy.json records the imitation, ahc-evaluate reproduces the final
+    numbers."""
+    out = tmp_path / "imitated"
+    proc = _train(out, "agent=td3_error", "env.observe_drive=true", "imitation=mpc", "imitation.records=2",
+                  "imitation.duration=60", "imitation.iterations=2", "imitation.epochs=2", "train.total_frames=800",
+                  "train.eval_every=800", "agent.actor_warmup=1000")
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_csv(out / "imitation.csv")
+    assert table["followed"].tolist() == ["teacher", "actor"] and table["pairs"].tolist() == [1202, 2404]
+    validation = pd.read_csv(out / "validation.csv")
+    assert sorted(validation["frames"].unique()) == [0, 800]
+    first = validation[validation["frames"] == 0]["compensation_pct"].to_numpy()
+    after = validation[validation["frames"] == 800]["compensation_pct"].to_numpy()
+    np.testing.assert_allclose(after, first, rtol=1e-6)  # the actor's warm-up: only the critic learnt
+    meta = json.loads((out / "policy" / "policy.json").read_text())
+    assert meta["imitation"]["kind"] == "dagger" and meta["imitation"]["teacher"]["preview"] == "predicted"
+    assert meta["frames"] == 0
+    metrics = pd.read_csv(out / "metrics.csv")
+    ev = run_app("evaluate", f"hydra.run.dir={tmp_path / 'eval'}", "controller=policy",
+                 f"controller.path={out / 'policy'}", "waves.duration=100", "seeds=[2000]", "traces=false", "threads=1")
+    assert ev.returncode == 0, ev.stderr
+    evaluated = pd.read_csv(tmp_path / "eval" / "metrics.csv")
+    np.testing.assert_allclose(evaluated["compensation_pct"], metrics["compensation_pct"], rtol=1e-6)
+
+
 def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     """noise=high estimator=kalman: the env filters the heave online (its episodes of 30 s pass the first fit
     at 20 s), the validation and the final histories go through the same estimator, policy.json records it,
@@ -164,6 +191,12 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["agent=ddpg_error", "agent.init_policy=builtin:ddpg", "env.dt=0.05"],
      "agent.init_policy = 'builtin:ddpg' has dt"),
     (["agent.init_policy=builtin:nothing"], "unknown builtin policy 'nothing'"),
+    (["imitation=mpc", "agent.base=lqi"], "this run sets agent.base"),
+    (["imitation=mpc", "actuator.latency_s=0.05"], "this run sets actuator.latency_s"),
+    (["imitation=mpc", "imitation.teacher.preview=perfect"], "sees the future heave, which this policy does not"),
+    (["imitation=mpc", "imitation.teacher.dt=0.05"], "imitation.teacher.dt = 0.05 but this run's env.dt = 0.1"),
+    (["imitation=mpc", "imitation.iterations=0"], "imitation.iterations must be an integer >= 1"),
+    (["imitation=mpc", "agent=sac"], "imitation fits a deterministic actor"),
 ])
 def test_training_refuses_what_it_cannot_train(tmp_path, overrides, message):
     proc = _train(tmp_path / "bad", *overrides)
@@ -261,6 +294,18 @@ def test_agent_config_refuses_bad_values_by_name():
         AgentConfig(actor_bias="no")
     with pytest.raises(ValueError, match="agent.actor_out_init must be null or a finite number > 0"):
         AgentConfig(actor_out_init=0.0)
+    for bad in ([], [256, 0], [64.5], 128):
+        with pytest.raises(ValueError, match="agent.actor_hidden must be a non-empty list of integers >= 1"):
+            AgentConfig(actor_hidden=bad)
+
+
+def test_actor_hidden_sets_the_actors_widths_and_the_export_keeps_them():
+    agent = make_agent(AgentConfig(actor_hidden=(64, 32, 16)), 10.0, 1)
+    widths = [m.out_features for m in agent.actor[0].module.modules() if isinstance(m, torch.nn.Linear)]
+    assert widths == [64, 32, 16, 1]
+    obs = torch.randn(5, 4)
+    action = agent.actor(TensorDict({"observation": obs}, batch_size=[5]))["action"]
+    torch.testing.assert_close(agent.policy()(obs), action, rtol=1e-5, atol=1e-5)
 
 
 def test_actor_out_init_sets_the_output_layers_range():

@@ -25,7 +25,8 @@ class AgentConfig:
     homogeneous, u(s obs) = s u(obs) for s > 0, as the linear winch's ideal unsaturated law is:
     what it learns in one sea scales to calmer and rougher ones (docs/training.md);
     actor_out_init: the actor's output layer starts uniform in +-this (DDPG's 3e-3, Lillicrap et al.
-    2016), so that the tanh starts unsaturated; null: PyTorch's default initialisation;
+    2016), so that the tanh starts unsaturated; null: PyTorch's default initialisation; actor_hidden: the
+    actor's hidden layer widths (the paper: 256, 256);
     history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
     1 = the current one only, the paper);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
@@ -51,6 +52,7 @@ class AgentConfig:
     obs_scale: tuple = field(default=(1.0, 1.0, 1.0, 1.0))
     actor_bias: bool = True
     actor_out_init: float | None = None
+    actor_hidden: tuple = field(default=(256, 256))
     history: int = 1
     policy_noise: float = 0.2
     noise_clip: float = 0.5
@@ -79,6 +81,10 @@ class AgentConfig:
         if not isinstance(self.actor_bias, bool):
             raise ValueError(f"agent.actor_bias must be true or false, got {self.actor_bias!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
+        hidden = tuple(self.actor_hidden) if isinstance(self.actor_hidden, (list, tuple)) else ()
+        if not hidden or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in hidden):
+            raise ValueError(f"agent.actor_hidden must be a non-empty list of integers >= 1, got {self.actor_hidden!r}")
+        object.__setattr__(self, "actor_hidden", hidden)
         for key in ("actor_lr", "critic_lr", "tau", "gamma", "ou_theta", "ou_sigma", "expl_sigma",
                     "policy_noise", "noise_clip", "alpha_init", "alpha_lr"):
             v = getattr(self, key)

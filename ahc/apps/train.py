@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import hydra
@@ -27,11 +28,13 @@ from torchrl.checkpoint import resolve_checkpoint_path, resume_config
 
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import BUILTIN
+from ahc.agents.imitation import ImitationConfig, imitate, mpc_teacher
+from ahc.agents.networks import DeterministicPolicy, make_actor
 from ahc.agents.pool import training_pool
 from ahc.agents.training import TrainConfig, Trainer
 from ahc.config import (
     base_law_spec, build, build_controller, build_disturbance, build_env_config, build_headings, build_heave_model,
-    build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
+    build_mpc, build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
@@ -66,6 +69,49 @@ def initial_policy(path: str | None, env_cfg, layout: ObservationLayout, base_sp
         if theirs[key] != value:
             raise ValueError(f"agent.init_policy = {path!r} has {key} {theirs[key]!r} but this run {value!r}")
     return policy
+
+
+def build_imitation(node) -> ImitationConfig:
+    """The ``imitation`` group (absent in a run recorded before it: none)."""
+    values = to_dict(node) if node is not None else {}
+    if values.get("teacher") is not None:
+        values["teacher"] = to_dict(values["teacher"])
+    return build(ImitationConfig, values, "imitation")
+
+
+def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg, winch, pool, pool_rows, layout,
+                    preview, spectra, settle_s: float, seed: int, refusals: dict) -> DeterministicPolicy:
+    """The actor after DAgger from the ``imitation`` teacher on the first ``imitation.records`` training-pool
+    histories (`ahc.agents.imitation`), as the policy the RL updates start from. ``refusals``: setting name ->
+    true where this run has it (imitation runs on the design model with the ideal sensor and drive only)."""
+    for key, present in refusals.items():
+        if present:
+            raise ValueError(f"imitation={imitation.kind} runs on the design model with an ideal sensor and drive, "
+                             f"without a base law or an initial policy: this run sets {key}")
+    teacher = imitation.teacher
+    if agent_cfg.kind == "sac":
+        raise ValueError("imitation fits a deterministic actor: agent.kind ddpg or td3, got 'sac'")
+    if teacher.get("preview") == "perfect" and not (preview.steps and preview.kind == "perfect"):
+        raise ValueError("imitation.teacher.preview = 'perfect' sees the future heave, which this policy does not "
+                         f"observe (preview: {preview.kind if preview.steps else 'none'}): use 'predicted' or 'none'")
+    for key, ours in (("dt", env_cfg.dt), ("u_max", env_cfg.u_max)):
+        if not math.isclose(float(teacher.get(key, ours)), ours):
+            raise ValueError(f"imitation.teacher.{key} = {teacher[key]} but this run's env.{key} = {ours}")
+    records = min(imitation.records, pool.record_z.shape[0])
+    steps = min(int(round(imitation.duration / env_cfg.dt)) + 1, pool.record_z.shape[1])
+    z, zdot = (v[:records, :steps].double().numpy() for v in (pool.record_z, pool.record_zdot))
+    exo = exogenous(tuple(pool_rows["entry"][:records]), tuple(range(records)), z, zdot, env_cfg.dt, env_cfg.dt,
+                    *spectra, headings=pool_rows["heading_deg"][:records].tolist())
+
+    def run(policy, exo, teacher, follow):
+        return run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
+                         drive=env_cfg.observe_drive, history=agent_cfg.history, teacher=teacher, follow=follow)
+
+    actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
+                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init)
+    table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo), run, imitation,
+                    env_cfg.u_max, int(round(settle_s / env_cfg.dt)), torch.Generator().manual_seed(seed + 5_000_011))
+    return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
 
 
 #: The estimators a policy can train behind (the env's transform, `ahc.envs.heave_estimate`).
@@ -149,15 +195,23 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     base_law = None if base_spec is None else build_controller(base_spec, winch)  # on the design winch
     layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history,
                                base=base_law is not None)
-    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout,
-                       init_policy=initial_policy(agent_cfg.init_policy, env_cfg, layout, base_spec))
+    init = initial_policy(agent_cfg.init_policy, env_cfg, layout, base_spec)
+    imitation = build_imitation(cfg.get("imitation"))
+    if imitation.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor
+        refusals = {"agent.init_policy": init is not None, "agent.base": base_law is not None,
+                    f"estimator={estimator.kind}": estimator.kind != "none", "sensor (latency or scale)": not
+                    sensor.is_ideal, "actuator.latency_s": drive_delay > 0, "train_plant": plants.kind != "fixed"}
+        init, imitation_table = imitated_policy(imitation, agent_cfg, env_cfg, winch, pool, pool_rows, layout,
+                                                preview, spectra, settle_s, int(cfg.seed), refusals)
+        atomic_write_csv(out / "imitation.csv", imitation_table)
+    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init)
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
             "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator),
             "sensor": {"latency_s": sensor.latency_s, "scale": sensor.scale}, "actuator": dataclasses.asdict(actuator),
             "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}, "base": base_spec,
-            "init_policy": agent_cfg.init_policy}
+            "init_policy": agent_cfg.init_policy, "imitation": dataclasses.asdict(imitation)}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     n_plants = cfg.validation.get("plants", 0)
@@ -183,7 +237,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
         tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
         plants=plants, validation_plants=validation_plants, base_law=base_law,
-        evaluate_start=base_law is not None or agent_cfg.init_policy is not None,
+        evaluate_start=base_law is not None or agent_cfg.init_policy is not None or imitation.kind != "none",
     )
     failed = True
     try:

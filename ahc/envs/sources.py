@@ -94,6 +94,16 @@ class RecordedHeave:
         self.dt, self.random_window = dt, random_window
         self.preview_channels = self._zz.shape[-1] - 2
 
+    @property
+    def record_z(self) -> torch.Tensor:
+        """(R, K) the records' heave [m]."""
+        return self._zz[..., 0]
+
+    @property
+    def record_zdot(self) -> torch.Tensor:
+        """(R, K) the records' heave rate [m/s]."""
+        return self._zz[..., 1]
+
     @classmethod
     def from_model(
         cls, model: "WinchHeaveModel", records: int, duration: float, dt: float,

@@ -201,10 +201,14 @@ def exogenous(
 
 @dataclass(frozen=True)
 class Rollout:
-    """states (B, K, 4) [x_p, dp (MPa), zdot_w, z_w] at t_k; actions (B, K) u_p over [t_k, t_k+1)."""
+    """states (B, K, 4) [x_p, dp (MPa), zdot_w, z_w] at t_k; actions (B, K) u_p over [t_k, t_k+1). With a
+    teacher (`run_actor`): observations (B, K, n_obs), what the actor was given at t_k, and teacher_actions
+    (B, K), the teacher's command in the same state."""
 
     states: np.ndarray
     actions: np.ndarray
+    observations: np.ndarray | None = None
+    teacher_actions: np.ndarray | None = None
 
 
 def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1,
@@ -225,7 +229,8 @@ def run_actor(
     actor: torch.nn.Module, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 10,
     u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
     drive: bool = False, history: int = 1, design: WinchParams | None = None, actuator_delay: int = 0,
-    base: LinearLaw | None = None,
+    base: LinearLaw | None = None, teacher: Callable[[int, np.ndarray], np.ndarray] | None = None,
+    follow: np.ndarray | None = None,
 ) -> Rollout:
     """The closed loop of a plain module observation (B, n_obs) -> u_p (B, 1) (a trained actor) at
     exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
@@ -236,7 +241,9 @@ def run_actor(
     refused. winch: the plant simulated; design (default: the plant): the model whose x_p_max and rope
     speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash; base: the law
     whose command a residual policy corrects (`ahc.envs.base_law`, the same recursion; the caller builds it on
-    the design model)."""
+    the design model). teacher: a callable (k, state (B, 4) float64) -> command (B,) queried at every step
+    (imitation, `ahc.agents.imitation`); the rollout then keeps the observations and the teacher's commands,
+    and the runs where ``follow`` (B,) bool is true apply the teacher's command instead of the actor's."""
     from ahc.controllers.policy import LinearLawModule
     from ahc.plant import CommandQueue
     from ahc.winch import WinchStepper
@@ -288,6 +295,9 @@ def run_actor(
     frames = None  # (b, history, frame): the last frames, oldest first
     lim, scale, swash = winch.x_p_max, (design or winch).x_p_max, layout.frame - 2
     sent = CommandQueue(actuator_delay, n_substeps)
+    if teacher is not None:
+        seen, taught = torch.empty(k, b, layout.width, dtype=dtype), torch.empty(k, b, dtype=dtype)
+        follow = torch.zeros(b, dtype=torch.bool) if follow is None else torch.as_tensor(follow, dtype=torch.bool)
     for i in range(k):
         states[i] = x
         obs = torch.addmm(offset[i], x, select)
@@ -301,11 +311,18 @@ def run_actor(
                       else torch.cat([frames[:, 1:], obs[:, None]], 1))
             obs = frames.reshape(b, -1)
         u = actor(obs.to(net_dtype)).reshape(b).to(dtype).clamp(-u_max, u_max)
+        if teacher is not None:
+            seen[i] = obs
+            taught[i] = torch.as_tensor(teacher(i, x.double().numpy()), dtype=dtype).clamp(-u_max, u_max)
+            u = torch.where(follow, taught[i], u)
         actions[i] = u
         if base is not None:
             law_state = law.advance(law_state, y, u.double())
         x = stepper.step(x, sent(u), None if d is None else d[i])
-    return Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
+    rollout = Rollout(states.transpose(0, 1).double().numpy(), actions.T.double().numpy())
+    if teacher is None:
+        return rollout
+    return replace(rollout, observations=seen.transpose(0, 1).numpy(), teacher_actions=taught.T.numpy())
 
 
 def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams = WinchParams(),

@@ -1,0 +1,16 @@
+# DAgger from the MPC with its preview predicted from the measured heave (docs/training.md, "Imitating the
+# MPC"): the actor is fitted to the MPC's commands in the states it visits, before the RL updates start.
+# The teacher is the controller group's mpc_predicted at a looser QP tolerance (eps 1e-5: 3x faster per label,
+# within 0.06 points of eps 1e-6 on 600 s beam seas).
+defaults:
+  - /controller@teacher: mpc_predicted
+  - _self_
+kind: dagger
+teacher:
+  eps: 1.0e-5
+iterations: 1     # the first follows the teacher (behaviour cloning), any later the actor (DAgger)
+records: 16       # the first 16 training-pool histories ...
+duration: 1000.0  # ... their first 1000 s each: 160,000 labels an iteration
+epochs: 30
+lr: 1.0e-3
+batch_size: 256
