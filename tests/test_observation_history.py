@@ -65,16 +65,22 @@ def test_the_drive_signals_are_the_swash_and_rope_speed_against_their_limits():
 
 
 def test_the_actor_loop_equals_the_env_with_history_drive_and_noise():
+    """An actor that commands without saturating (a seeded actor, its output layer small): a random actor on
+    rails makes a loop in which rounding differences of 1e-16 grow to 1e-2 within 600 steps, whatever the
+    implementations (it failed or passed with the memory layout of unrelated objects)."""
     seas, seeds, z, zdot = _records()
     exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1, PAPER_NOISE["high"])
     layout = ObservationLayout(drive=True, history=4)
-    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5)), 10.0, 2, layout=layout)
+    torch.manual_seed(0)
+    agent = make_agent(AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), actor_out_init=1e-3), 10.0, 2,
+                       layout=layout)
     policy = agent.policy().double()
     fast = run_actor(policy, exo, WinchParams(), 10, 10.0, dtype=torch.float64, drive=True, history=4)
     module = TensorDictModule(policy, in_keys=["observation"], out_keys=["action"])
     slow = run_policy(module, exo, WinchParams(), 10, 10.0, transform=history_transform(4), drive=True)
     np.testing.assert_allclose(fast.states, slow.states, atol=1e-10)
     np.testing.assert_allclose(fast.actions[:, :-1], slow.actions[:, :-1], atol=1e-10)
+    assert np.abs(fast.actions).max() > 0.1 and np.abs(fast.actions).max() < 10.0  # it commands, unsaturated
 
 
 def test_each_history_frame_gets_the_same_feature_map():
