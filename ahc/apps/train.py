@@ -80,10 +80,12 @@ def build_imitation(node) -> ImitationConfig:
 
 
 def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg, winch, pool, pool_rows, layout,
-                    preview, spectra, settle_s: float, seed: int, refusals: dict) -> DeterministicPolicy:
+                    preview, spectra, settle_s: float, seed: int,
+                    refusals: dict) -> tuple[DeterministicPolicy, pd.DataFrame]:
     """The actor after DAgger from the ``imitation`` teacher on the first ``imitation.records`` training-pool
-    histories (`ahc.agents.imitation`), as the policy the RL updates start from. ``refusals``: setting name ->
-    true where this run has it (imitation runs on the design model with the ideal sensor and drive only)."""
+    histories (`ahc.agents.imitation`), as the policy the RL updates start from, and the imitation's table.
+    ``refusals``: setting name -> true where this run has it (imitation runs on the design model with the ideal
+    sensor and drive only)."""
     for key, present in refusals.items():
         if present:
             raise ValueError(f"imitation={imitation.kind} runs on the design model with an ideal sensor and drive, "
@@ -100,8 +102,9 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
     records = min(imitation.records, pool.record_z.shape[0])
     steps = min(int(round(imitation.duration / env_cfg.dt)) + 1, pool.record_z.shape[1])
     z, zdot = (v[:records, :steps].double().numpy() for v in (pool.record_z, pool.record_zdot))
-    exo = exogenous(tuple(pool_rows["entry"][:records]), tuple(range(records)), z, zdot, env_cfg.dt, env_cfg.dt,
-                    *spectra, headings=pool_rows["heading_deg"][:records].tolist())
+    noise_seeds = tuple(7_000_000 + 1000 * seed + i for i in range(records))  # never an evaluation's (0, 1000, ...)
+    exo = exogenous(tuple(pool_rows["entry"][:records]), noise_seeds, z, zdot, env_cfg.dt, env_cfg.dt, *spectra,
+                    headings=pool_rows["heading_deg"][:records].tolist())
 
     def run(policy, exo, teacher, follow):
         return run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
