@@ -93,7 +93,6 @@ def fit_actor(actor: TensorDictSequential, obs: np.ndarray, target: np.ndarray, 
     params = [p for p in actor.parameters() if p.requires_grad]
     optim = torch.optim.Adam(params, lr=cfg.lr)
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optim, cfg.epochs)
-    loss_sum = 0.0
     for _ in range(cfg.epochs):
         order, loss_sum = torch.randperm(len(x), generator=generator), 0.0
         for start in range(0, len(x), cfg.batch_size):
