@@ -9,7 +9,7 @@ import pytest
 import torch
 from torch import nn
 
-from ahc.agents.imitation import ImitationConfig, compensation_pct, imitate, mpc_teacher
+from ahc.agents.imitation import ImitationConfig, imitate, mpc_teacher, rollout_compensation_pct
 from ahc.agents.networks import DeterministicPolicy, make_actor
 from ahc.config import base_law_spec, build_controller, build_heave_model
 from ahc.controllers.mpc import MPCConfig, ModelPredictiveController
@@ -105,11 +105,11 @@ def test_an_actor_imitating_a_law_compensates_as_the_law():
                     torch.Generator().manual_seed(0))
     assert table["followed"].tolist() == ["teacher", "actor", "actor"]
     assert table["pairs"].tolist() == [2 * 3001, 4 * 3001, 6 * 3001]
-    own = compensation_pct(run_law(law, train, WinchParams(), 10).states, train.z, 50).mean()
+    own = rollout_compensation_pct(run_law(law, train, WinchParams(), 10), train.z, 50).mean()
     assert table["rollout_compensation_pct"].iloc[0] == pytest.approx(own, abs=1e-3)
-    truth = compensation_pct(run_law(law, fresh, WinchParams(), 10).states, fresh.z, 50)[0]
+    truth = rollout_compensation_pct(run_law(law, fresh, WinchParams(), 10), fresh.z, 50)[0]
     learnt = run_actor(DeterministicPolicy.from_actor(actor, U_MAX), fresh, WinchParams(), 10, U_MAX)
-    assert truth > 90 and abs(compensation_pct(learnt.states, fresh.z, 50)[0] - truth) < 1.0
+    assert truth > 90 and abs(rollout_compensation_pct(learnt, fresh.z, 50)[0] - truth) < 1.0
 
 
 @pytest.mark.parametrize("values, message", [

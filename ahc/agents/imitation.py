@@ -14,7 +14,6 @@ actor observes the perfect preview too.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -26,6 +25,8 @@ from tensordict import TensorDict
 from tensordict.nn import TensorDictSequential
 
 from ahc.agents.networks import DeterministicPolicy
+from ahc.controllers._checks import check_tuning
+from ahc.evaluation.metrics import heave_compensation_pct
 
 IMITATION_KINDS = ("none", "dagger")
 #: Teacher state (B, 4) [x_p, dp (MPa), zdot_w, z_w] at step k -> its command u_p (B,).
@@ -55,10 +56,7 @@ class ImitationConfig:
             v = getattr(self, key)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"imitation.{key} must be an integer >= 1, got {v!r}")
-        for key in ("duration", "lr"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"imitation.{key} must be a finite number > 0, got {v!r}")
+        check_tuning(self, ("duration", "lr"), prefix="imitation")
         if self.kind == "dagger":
             teacher = self.teacher if isinstance(self.teacher, dict) else {}
             if teacher.get("kind") != "mpc":
@@ -75,12 +73,6 @@ def mpc_teacher(mpc, exo) -> Teacher:
     target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)
     mpc.reset(exo.z.shape[0])
     return lambda k, x: mpc.act(x, target[:, k])
-
-
-def compensation_pct(states: np.ndarray, z: np.ndarray, start: int) -> np.ndarray:
-    """Per run (B,): 100 (1 - rms(z_w + z_winch) / rms(z_winch)) over steps start.. of (B, K, 4) states."""
-    c = states[:, start:, 3] + z[:, start:]
-    return 100.0 * (1.0 - np.sqrt((c ** 2).mean(axis=1) / (z[:, start:] ** 2).mean(axis=1)))
 
 
 def fit_actor(actor: TensorDictSequential, obs: np.ndarray, target: np.ndarray, weight: np.ndarray,
@@ -107,6 +99,11 @@ def fit_actor(actor: TensorDictSequential, obs: np.ndarray, target: np.ndarray, 
     return loss_sum / len(x)
 
 
+def rollout_compensation_pct(rollout, z: np.ndarray, start: int) -> np.ndarray:
+    """Per run (B,): the heave compensation % of a rollout on heave z (B, K) [m], scored from step start."""
+    return heave_compensation_pct(z[:, start:], rollout.states[:, start:, 3] + z[:, start:])
+
+
 def imitate(actor: TensorDictSequential, exo, teacher: Callable[[object], Teacher], run: Callable,
             cfg: ImitationConfig, u_max: float, settle_steps: int, generator: torch.Generator) -> pd.DataFrame:
     """Train ``actor`` by DAgger on the histories ``exo``: ``teacher(exo)`` gives a fresh `Teacher` per rollout,
@@ -128,7 +125,7 @@ def imitate(actor: TensorDictSequential, exo, teacher: Callable[[object], Teache
                          cfg, generator)
         rows.append({"iteration": iteration, "followed": "teacher" if iteration == 0 else "actor",
                      "pairs": sum(len(t) for t in targets), "loss": loss,
-                     "rollout_compensation_pct": float(compensation_pct(rollout.states, exo.z, settle_steps).mean()),
+                     "rollout_compensation_pct": float(rollout_compensation_pct(rollout, exo.z, settle_steps).mean()),
                      "seconds": time.perf_counter() - start})
         print(f"imitation {iteration + 1}/{cfg.iterations}: {rows[-1]['followed']} followed, "
               f"{rows[-1]['pairs']} pairs, loss {loss:.3g}, rollout {rows[-1]['rollout_compensation_pct']:.2f} %, "

@@ -44,6 +44,7 @@ from ahc.evaluation.harness import (
 from ahc.estimation import EstimatorConfig, KalmanHeaveEstimator, noise_model
 from ahc.evaluation.traces import write_learning_curve
 from ahc.ocean.sea_distribution import build_training_seas
+from ahc.optimal.oracle import settle_steps
 from ahc.plant import ActuatorConfig
 from ahc.plant.distribution import build_plant_distribution
 from ahc.sensor import SensorConfig
@@ -113,7 +114,7 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
     actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
                        features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init)
     table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo), run, imitation,
-                    env_cfg.u_max, int(round(settle_s / env_cfg.dt)), torch.Generator().manual_seed(seed + 5_000_011))
+                    env_cfg.u_max, settle_steps(settle_s, env_cfg.dt), torch.Generator().manual_seed(seed + 5_000_011))
     return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
 
 
