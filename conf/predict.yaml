@@ -13,6 +13,8 @@ predictor:            # ahc.prediction.ARConfig (the same defaults)
   fit_window: 1200.0  # seconds of past data per least-squares fit
   refit_every: 60.0   # seconds between fits
   ridge: 1.0e-8       # Tikhonov weight relative to the Gram matrix's mean diagonal
+  startup_order: 0    # before the first fit: 0 holds the last value, q in [1, order) fits order q on 15 q rows
+  startup_refit_every: 5.0  # seconds between those startup fits
 horizons_s: [0.5, 1, 2, 3, 5, 7.5, 10]  # reported horizons [s], multiples of waves.dt
 warmup: ${predictor.fit_window}  # seconds left out of the error (the fits on a partly filled window)
 seeds: [0]            # one realisation of sea and noise per seed and sea state

@@ -167,18 +167,22 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp
     assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 4
 
 
-def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas(tmp_path):
-    # docs/training.md ("Imitating the MPC"): td3_preview on these 400 s beam seas (seed 0) gives 85.6 / 65.8 % in
-    # the moderate / rough sea against the PD's 79.8 / 58.7 % (on the suite's 10000 s: 0.966-0.996 of the bound)
+def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
+    # docs/training.md ("A predictor that starts at once"): on these 400 s beam seas (seed 0) td3_preview gives
+    # 97.99 / 88.75 / 70.86 / 61.73 % behind its predictor (startup_order 6), 94.76 / 85.61 / 65.85 / 55.50 % behind
+    # the one it was trained with (holding for the first 68.8 s), the PD 87.60 / 79.84 / 58.71 / 49.54 %
+    runs = {"pd": ["controller=pd"], "td3_preview": ["controller=td3_preview"],
+            "hold": ["controller=td3_preview", "controller.predictor.startup_order=0"],
+            "trained": ["controller=policy", "controller.path=builtin:td3_preview", "controller.name=td3_preview"]}
     pct = {}
-    for controller in ("pd", "td3_preview"):
-        proc, out = _run(tmp_path, f"controller={controller}", "ship.heading_deg=90", "traces=false", name=controller)
+    for name, overrides in runs.items():
+        proc, out = _run(tmp_path, *overrides, "ship.heading_deg=90", "traces=false", name=name)
         assert proc.returncode == 0, proc.stderr
-        table = pd.read_csv(out / "metrics.csv").set_index("sea_state")
-        assert (table["controller"] == controller).all()
-        pct[controller] = table["compensation_pct"]
+        pct[name] = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
     for sea in ("moderate", "rough"):
-        assert pct["td3_preview"][sea] > pct["pd"][sea] + 5
+        assert pct["td3_preview"][sea] > pct["pd"][sea] + 7
+    pd.testing.assert_series_equal(pct["hold"], pct["trained"])  # startup_order 0: policy.json's predictor
+    assert (pct["td3_preview"] > pct["hold"] + 2).all()  # the first minute is a sixth of these histories
 
 
 @pytest.mark.parametrize(
@@ -207,6 +211,11 @@ def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas(tmp_path):
         ("estimator=wiener estimator.memory_s=0", "estimator.memory_s must be a finite number > 0 [s]"),
         ("sensor=mru sensor.heave_filter_order=1", "sensor.heave_filter_order must be an integer in [2, 8], got 1"),
         ("sensor=mru sensor.accel_noise=-1", "sensor.accel_noise must be a finite number >= 0 [m/s^2/sqrt(Hz)]"),
+        ("controller=ddpg +controller.predictor.startup_order=6",
+         "controller.predictor: the policy builtin:ddpg observes no predicted heave preview"),
+        ("controller=td3_preview controller.predictor.startup_order=128",
+         "ARConfig.startup_order must be an integer in [0, order = 128)"),
+        ("controller=td3_preview +controller.predictor.lag=3", "unknown key(s) ['lag'] in 'controller.predictor'"),
     ],
 )
 def test_bad_input_is_refused_with_the_key_named_and_no_metrics_written(tmp_path, override, message):

@@ -65,6 +65,34 @@ def test_the_last_value_is_held_before_the_first_fit():
     np.testing.assert_array_equal(short, np.repeat(z[:, :10, None], 10, axis=2))
 
 
+def test_startup_fits_predict_an_exact_recurrence_before_the_first_full_fit():
+    t = np.arange(1500) * DT  # one sinusoid per row: z[k+1] = 2 cos(w dt) z[k] - z[k-1], an order-2 recurrence
+    z = np.stack([np.cos(0.6 * t + 0.3), 0.5 * np.cos(0.9 * t + 1.7)])
+    held = ARPredictor(ARConfig(), 100, DT)
+    startup = ARPredictor(ARConfig(startup_order=3), 100, DT)
+    first, full = startup.first_prediction_index, startup.first_fit_index
+    assert (first, full, held.first_prediction_index) == (3 + 100 + 15 * 3 - 2, 128 + 100 + 512 - 2, full)
+    out, hold = startup.predict(z), held.predict(z)
+    truth = np.stack([z[:, k + 1:k + 101] for k in range(first, full)], axis=1)  # (2, full - first, 100)
+    err = np.sqrt(((out[:, first:full] - truth) ** 2).mean() / (truth ** 2).mean())
+    assert err < 1e-5, err  # the order-3 fits on 45 rows recover it (the ridge's bias aside)
+    assert np.sqrt(((hold[:, first:full] - truth) ** 2).mean() / (truth ** 2).mean()) > 0.3  # holding does not
+    np.testing.assert_array_equal(out[:, :first], np.repeat(z[:, :first, None], 100, axis=2))  # held before
+    np.testing.assert_array_equal(out[:, full:], hold[:, full:])  # the full-order fits are the same
+
+
+@pytest.mark.parametrize("k0", [60, 80, 81, 82, 135])
+def test_startup_predictions_are_strictly_causal(k0):
+    rng = np.random.default_rng(5)
+    z = np.cumsum(rng.standard_normal((2, 400)), axis=1)
+    predictor = ARPredictor(ARConfig(order=16, fit_window=100.0, startup_order=3, startup_refit_every=0.5), 10, DT)
+    assert predictor.first_prediction_index == 16 * 3 + 10 - 2 and 81 in range(56, 324, 5)  # a startup fit time
+    out = predictor.predict(z)
+    changed = z.copy()
+    changed[:, k0 + 1:] = rng.standard_normal((2, 400 - k0 - 1))
+    np.testing.assert_array_equal(predictor.predict(changed)[:, :k0 + 1], out[:, :k0 + 1])
+
+
 def test_batch_rows_are_independent():
     z = np.cumsum(np.random.default_rng(3).standard_normal((3, 1500)), axis=1)
     predictor = ARPredictor(SMALL, 5, DT)
@@ -90,7 +118,8 @@ def test_a_moderate_sea_is_predictable_for_seconds_and_noise_is_scored_against_t
     [("order", 0), ("order", -3), ("order", 2.5), ("order", True), ("fit_window", 0.0), ("fit_window", -1.0),
      ("fit_window", math.nan), ("fit_window", math.inf), ("fit_window", True), ("refit_every", 0),
      ("refit_every", math.nan), ("ridge", 0.0), ("ridge", -1e-8), ("ridge", math.nan), ("ridge", 2.0),
-     ("ridge", False), ("ridge", "1e-8")],
+     ("ridge", False), ("ridge", "1e-8"), ("startup_order", -1), ("startup_order", 128), ("startup_order", 2.0),
+     ("startup_order", True), ("startup_refit_every", 0.0), ("startup_refit_every", math.nan)],
 )
 def test_bad_config_values_are_refused_naming_the_key(field, value):
     with pytest.raises(ValueError, match=f"ARConfig.{field} must be"):

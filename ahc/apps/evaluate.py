@@ -13,8 +13,8 @@ import hashlib
 import json
 import time
 from collections import OrderedDict
-from collections.abc import Callable
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 import hydra
@@ -43,6 +43,7 @@ from ahc.signals import FlatSpectrum
 from ahc.evaluation.traces import write_traces
 from ahc.plant import ActuatorConfig, PlantConfig, build_plant, delay_substeps
 from ahc.prediction.autoregressive import ARConfig
+from ahc.prediction.preview import PreviewConfig
 from ahc.prediction.latency import LATENCY_COMPENSATION, compensate_latency
 from ahc.sensor import SensorConfig, sensed_heave
 from ahc.winch import WinchParams
@@ -122,11 +123,12 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
         name, dt, u_max, steps, predictor = law.name, law.dt, law.u_max, n_substeps, ARConfig()
         run = lambda exo, delay: run_law(law, exo, plant, steps, actuator_delay=delay)  # noqa: E731
     else:
-        refuse_unknown(values, ("kind", "path", "name"), "controller")
+        refuse_unknown(values, ("kind", "path", "name", "predictor"), "controller")
         path = str(values.get("path"))
         policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
         steps, u_max, dt, predictor = int(meta["n_substeps"]), float(meta["u_max"]), float(meta["dt"]), ARConfig()
-        preview, layout = build_preview(meta.get("preview")), ObservationLayout.from_meta(meta)
+        preview = policy_preview(build_preview(meta.get("preview")), values.get("predictor"), path)
+        layout = ObservationLayout.from_meta(meta)
         trained_behind = (meta.get("estimator") or {}).get("kind", "none")  # a policy from before the key: none
         # controller.name, else a shipped policy by its name (ddpg, ddpg_noise, ...), a trained one by its agent
         name = values.get("name") or (path[len(BUILTIN):] if path.startswith(BUILTIN)
@@ -151,6 +153,20 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
 
     return Runner(name if compensation == "none" else f"{name}+{compensation}", dt, u_max, closed_loop,
                   trained_behind)
+
+
+def policy_preview(preview: PreviewConfig, override: Mapping | None, path: str) -> PreviewConfig:
+    """A policy's preview (policy.json's) behind ``controller.predictor``'s `ARConfig` keys instead of the ones it
+    was trained with (e.g. ``startup_order``: a predictor that starts at once); refused, naming the key, for a
+    policy that observes no predicted preview."""
+    if not override:
+        return preview
+    if preview.kind != "predicted" or not preview.steps:
+        raise ValueError(f"controller.predictor: the policy {path} observes no predicted heave preview (its "
+                         f"preview: {preview.steps} samples, kind {preview.kind}); only a policy trained with "
+                         "preview=predicted runs behind another predictor")
+    trained = {f.name: getattr(preview.predictor, f.name) for f in fields(ARConfig)}
+    return replace(preview, predictor=build(ARConfig, {**trained, **to_dict(override)}, "controller.predictor"))
 
 
 def _sensor_samples(exo: Exogenous, sensor: SensorConfig, synthesize, resynthesize, step: float,

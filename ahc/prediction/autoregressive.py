@@ -7,7 +7,9 @@ For every horizon h = 1..H steps the prediction of z[k + h] from the latest `ord
 with the H coefficient vectors fitted together by ridge least squares (one normal-equation solve
 with H right-hand sides) on the pairs (z[i-order+1..i], z[i+1..i+H]) of the latest `fit_window`
 seconds whose targets are all known at the fit time k_f (i + H <= k_f). A fit at k_f serves the
-predictions at k_f .. k_f + refit - 1; before the first fit the last measured value is held.
+predictions at k_f .. k_f + refit - 1. Before the first fit the last measured value is held, or, with
+``startup_order`` q > 0, a predictor of order q is fitted the same way on the samples so far, needing only
+15 q rows, and refitted every ``startup_refit_every`` s until the full-order fit takes over.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from numpy.lib.stride_tricks import sliding_window_view
 
 #: Fitting rows a fit needs besides the regressor and target spans: max(MIN_ROWS, 4 * order).
 MIN_ROWS = 300
+#: Fitting rows per coefficient a startup fit needs (`ARConfig.startup_order`): with 4 per coefficient, order 6
+#: predicted a rough sea's first seconds 5 times too large (docs/prediction.md).
+STARTUP_ROWS_PER_ORDER = 15
 
 
 @dataclass(frozen=True)
@@ -33,26 +38,36 @@ class ARConfig:
     refit_every [s]: time between fits (> 0); ridge: Tikhonov weight relative to the mean diagonal
     of the Gram matrix, in (0, 1]. The default 1e-8 bounds the condition number of the normal
     equations (<= order / ridge) and biases an exact AR process by ~1e-9; order and fit_window were
-    tuned on synthetic seas (docs/prediction.md).
+    tuned on synthetic seas (docs/prediction.md). startup_order: the order of the fits before the first
+    full-order one (0: hold the last value until then; else an integer in [1, order)); startup_refit_every
+    [s]: time between those fits (> 0).
     """
 
     order: int = 128
     fit_window: float = 1200.0
     refit_every: float = 60.0
     ridge: float = 1e-8
+    startup_order: int = 0
+    startup_refit_every: float = 5.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "order":
-                ok = isinstance(value, Integral) and not isinstance(value, bool) and value >= 1
-                allowed = "an integer >= 1"
+                ok, allowed = _integer(value) and value >= 1, "an integer >= 1"
+            elif f.name == "startup_order":  # after order, which is valid by then
+                ok = _integer(value) and 0 <= value < self.order
+                allowed = f"an integer in [0, order = {self.order}) (0: hold the last value before the first fit)"
             elif f.name == "ridge":
                 ok, allowed = _real(value) and 0 < value <= 1, "a real number in (0, 1]"
             else:
                 ok, allowed = _real(value) and value > 0, "a finite real number > 0 [s]"
             if not ok:
                 raise ValueError(f"ARConfig.{f.name} must be {allowed}, got {value!r}")
+
+
+def _integer(value) -> bool:
+    return isinstance(value, Integral) and not isinstance(value, bool)
 
 
 def _real(value) -> bool:
@@ -73,6 +88,12 @@ class ARPredictor:
         self.min_rows = max(MIN_ROWS, 4 * cfg.order)
         #: the first fit time index: order + horizon + min_rows - 1 samples give min_rows fitting rows
         self.first_fit_index = cfg.order + self.horizon + self.min_rows - 2
+        q = cfg.startup_order
+        #: the first step whose prediction is fitted (a startup fit's, on STARTUP_ROWS_PER_ORDER q rows, or the
+        #: first full fit's)
+        startup = q + self.horizon + STARTUP_ROWS_PER_ORDER * q - 2
+        self.first_prediction_index = min(self.first_fit_index, startup) if q else self.first_fit_index
+        self.startup_refit = max(1, round(cfg.startup_refit_every / dt))
         if self.window < self.first_fit_index + 1:
             raise ValueError(
                 f"ARConfig.fit_window = {cfg.fit_window} s holds {self.window} samples, fewer than the "
@@ -83,16 +104,18 @@ class ARPredictor:
         """The fit time indices of a record of n_samples: first_fit_index, then every refit steps."""
         return np.arange(self.first_fit_index, n_samples, self.refit)
 
-    def coefficients(self, z: np.ndarray, fit_times: np.ndarray) -> np.ndarray:
-        """(F, order, horizon) coefficients fitted at each of fit_times on z[:k_fit + 1] of one row (K,).
-        Row j multiplies z[k - order + 1 + j] (the sliding window's order, oldest first).
+    def coefficients(self, z: np.ndarray, fit_times: np.ndarray, order: int | None = None) -> np.ndarray:
+        """(F, order, horizon) coefficients fitted at each of fit_times on z[:k_fit + 1] of one row (K,),
+        of the configured order or ``order``. Row j multiplies z[k - order + 1 + j] (the sliding window's
+        order, oldest first).
 
         A fit at k_f takes the rows v_i = z[i-order+1 .. i+horizon] of the samples z[lo .. k_f],
         lo = max(0, k_f - window + 1), as [regressors | targets]: the first `order` rows of their
         Gram matrix, sum_i v_i v_i^T, are [X^T X | X^T Y]. Its entry (a, a + d) is a window sum of
         the lagged products z[t] z[t + d], read off their prefix sums: a fit costs O(order (order +
         horizon)) after O(K (order + horizon)) prefix sums shared by all fits."""
-        p, m = self.cfg.order, self.cfg.order + self.horizon
+        p = self.cfg.order if order is None else order
+        m = p + self.horizon
         lo = np.maximum(0, fit_times - self.window + 1)
         n = (fit_times - lo - m + 2)[:, None]  # rows per fit
         gram = np.empty((len(fit_times), p, m))  # [X^T X | X^T Y]
@@ -114,19 +137,25 @@ class ARPredictor:
         if z.ndim != 2 or not np.isfinite(z).all():
             raise ValueError(f"z must be a finite (B, K) array of heave [m], got shape {z.shape}")
         n_rows, k = z.shape
-        p = self.cfg.order
         out = np.empty((n_rows, k, self.horizon))
-        hold = min(k, self.first_fit_index)
+        hold = min(k, self.first_prediction_index)
         out[:, :hold] = z[:, :hold, None]  # held last value before the first fit
-        times = self.fit_times(k)
-        if not len(times):
-            return out
-        for b in range(n_rows):
-            windows = sliding_window_view(z[b], p)  # windows[k - p + 1] = z[k-p+1 .. k]
-            for k_fit, coef in zip(times, self.coefficients(z[b], times)):
-                stop = min(k, k_fit + self.refit)
-                out[b, k_fit:stop] = windows[k_fit - p + 1 : stop - p + 1] @ coef
+        full = min(k, self.first_fit_index)
+        if hold < full:
+            startup = np.arange(self.first_prediction_index, full, self.startup_refit)
+            self._fill(out, z, self.cfg.startup_order, startup, self.startup_refit, full)
+        self._fill(out, z, self.cfg.order, self.fit_times(k), self.refit, k)
         return out
+
+    def _fill(self, out: np.ndarray, z: np.ndarray, order: int, times: np.ndarray, refit: int, end: int) -> None:
+        """out[b, k_f : min(end, k_f + refit)] from the fit of ``order`` at each k_f of times, per row b."""
+        if not len(times):
+            return
+        for b in range(z.shape[0]):
+            windows = sliding_window_view(z[b], order)  # windows[k - p + 1] = z[k-p+1 .. k]
+            for k_fit, coef in zip(times, self.coefficients(z[b], times, order)):
+                stop = min(end, k_fit + refit)
+                out[b, k_fit:stop] = windows[k_fit - order + 1 : stop - order + 1] @ coef
 
 
 def prediction_error(

@@ -34,7 +34,7 @@ def predict_from_late(seen: np.ndarray, latency_s: float, dt: float, horizon: in
     idx = lo + np.arange(horizon + 1)
     out = full[..., idx] if frac == 0.0 else (1 - frac) * full[..., idx] + frac * full[..., idx + 1]
     if need and rate is not None:
-        hold = min(seen.shape[1], ar.first_fit_index)
+        hold = min(seen.shape[1], ar.first_prediction_index)
         out[:, :hold] = (seen[:, :hold] + latency_s * np.asarray(rate, dtype=np.float64)[:, :hold])[..., None]
     return out
 

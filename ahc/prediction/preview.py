@@ -9,7 +9,7 @@ perfect preview holds the last sample.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -66,4 +66,4 @@ class PreviewConfig:
     def to_dict(self) -> dict:
         """Plain values (for policy.json): steps, stride, kind and the predictor's settings."""
         return {"steps": self.steps, "stride": self.stride, "kind": self.kind,
-                "predictor": {k: getattr(self.predictor, k) for k in ("order", "fit_window", "refit_every", "ridge")}}
+                "predictor": {f.name: getattr(self.predictor, f.name) for f in fields(self.predictor)}}

@@ -5,4 +5,6 @@
 # (docs/training.md, "Imitating the MPC"); runs at its own control step (0.1 s, 10 sub-steps).
 kind: policy
 path: builtin:td3_preview
+predictor:          # its preview's predictor starts at once (trained behind the one that holds for 68.8 s;
+  startup_order: 6  # docs/training.md, "A predictor that starts at once")
 latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)
