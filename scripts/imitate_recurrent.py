@@ -1,7 +1,8 @@
 """Probe: a recurrent actor (TorchRL's ``GRUModule``) imitating the MPC with its predicted preview, observing no
 preview, only its own memory of the measured heave (issue 15's recurrent option for ``ddpg_allsea``).
 
-Run from the repository root (about 60 min on one core with the defaults)::
+Run from the repository root (the behaviour cloning, iteration 0, took 44 min on one core beside other jobs; each
+DAgger iteration about as long)::
 
     .venv/bin/python scripts/imitate_recurrent.py [--seeds 4242 4243 ...] [--duration 1000] [--hidden 128]
         [--iterations 2000] [--dagger 1] [--out runs/imitation/recurrent]
@@ -16,8 +17,9 @@ zero state; one in eight windows starts at rest and is scored whole), each step 
 mean square command) as ``imitation=mpc`` does. Each ``--dagger`` iteration runs the actor's closed loop on the
 same histories, labels its states by the teacher, and fits again on all pairs (from the last weights, at half
 the learning rate, ``--dagger-iterations`` updates). The actor is scored in closed loop, stepwise with its state
-carried from rest, on ahc-train's validation histories (seed 1000, 1000 s, the same eight seas and headings). Writes ``config.yaml`` / ``run.json``, ``fit.csv`` (loss per 100
-updates), ``metrics.csv`` (compensation % after each fit) and ``actor_<i>.pt``.
+carried from rest, on ahc-train's validation histories (seed 1000, 1000 s, the same eight seas and headings).
+Writes ``config.yaml`` / ``run.json``, ``fit.csv`` (loss per 100 updates), ``metrics.csv`` (compensation % after
+each fit) and ``actor_<i>.pt``.
 """
 
 from __future__ import annotations

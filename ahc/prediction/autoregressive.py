@@ -152,7 +152,7 @@ class ARPredictor:
         if not len(times):
             return
         for b in range(z.shape[0]):
-            windows = sliding_window_view(z[b], order)  # windows[k - p + 1] = z[k-p+1 .. k]
+            windows = sliding_window_view(z[b], order)  # windows[k - order + 1] = z[k-order+1 .. k]
             for k_fit, coef in zip(times, self.coefficients(z[b], times, order)):
                 stop = min(end, k_fit + refit)
                 out[b, k_fit:stop] = windows[k_fit - order + 1 : stop - order + 1] @ coef
