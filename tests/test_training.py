@@ -297,6 +297,10 @@ def test_agent_config_refuses_bad_values_by_name():
     for bad in ([], [256, 0], [64.5], 128):
         with pytest.raises(ValueError, match="agent.actor_hidden must be a non-empty list of integers >= 1"):
             AgentConfig(actor_hidden=bad)
+    with pytest.raises(ValueError, match="agent.actor_skip must be true or false"):
+        AgentConfig(actor_skip=1)
+    with pytest.raises(ValueError, match="agent.actor_skip .* ddpg or td3, got 'sac'"):
+        AgentConfig(kind="sac", actor_skip=True)
 
 
 def test_actor_hidden_sets_the_actors_widths_and_the_export_keeps_them():
@@ -306,6 +310,44 @@ def test_actor_hidden_sets_the_actors_widths_and_the_export_keeps_them():
     obs = torch.randn(5, 4)
     action = agent.actor(TensorDict({"observation": obs}, batch_size=[5]))["action"]
     torch.testing.assert_close(agent.policy()(obs), action, rtol=1e-5, atol=1e-5)
+
+
+def test_the_actor_skip_path_starts_at_zero_and_every_copy_of_the_actor_computes_it(tmp_path):
+    """agent.actor_skip: at the start the actor is the plain MLP's function (the same seed, the linear path at
+    zero); with the path set, the snapshot, the exported program, the ONNX file and an actor started from the
+    export (agent.init_policy) compute one function, the feature map folded into the path as into the first
+    layer. An actor without the path is refused the policy's weights, naming the key."""
+    from ahc.agents.networks import LinearSkip, load_actor_weights
+
+    layout = ObservationLayout(preview=3, drive=True)
+    cfg = dict(kind="td3", features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), actor_hidden=(32, 16))
+    obs = 0.3 * torch.randn(64, layout.width, generator=torch.Generator().manual_seed(1))
+    act = lambda actor: actor(TensorDict({"observation": obs}, [64]))["action"].detach()  # noqa: E731
+    torch.manual_seed(0)
+    plain = make_agent(AgentConfig(**cfg), 10.0, 1, layout=layout)
+    torch.manual_seed(0)
+    skip = make_agent(AgentConfig(**cfg, actor_skip=True), 10.0, 1, layout=layout)
+    torch.testing.assert_close(act(skip.actor), act(plain.actor), atol=0, rtol=0)
+    core = skip.actor[0].module[1]
+    assert isinstance(core, LinearSkip)
+    with torch.no_grad():
+        core.linear.weight.normal_(generator=torch.Generator().manual_seed(2))
+    u = act(skip.actor)
+    assert float((u - act(plain.actor)).abs().max()) > 0.1  # the path changes the command
+    snap = skip.policy()
+    torch.testing.assert_close(snap(obs), u, atol=1e-5, rtol=0)
+    meta = {"dt": 0.1, "n_substeps": 10, "u_max": 10.0, "observation": {"preview": 3, "drive": True, "history": 1}}
+    export_policy(snap, tmp_path, meta)
+    program, _ = load_policy(tmp_path)
+    torch.testing.assert_close(program(obs), u, atol=1e-5, rtol=0)
+    onnx = onnxruntime.InferenceSession(str(tmp_path / "policy.onnx"))
+    onnx_u = onnx.run(["action"], {"observation": obs.numpy()})[0]
+    np.testing.assert_allclose(onnx_u, u.detach().numpy(), atol=1e-5)
+    started = make_agent(AgentConfig(**cfg, actor_skip=True), 10.0, 1, layout=layout, init_policy=program)
+    torch.testing.assert_close(act(started.actor), u, atol=1e-5, rtol=0)
+    with pytest.raises(ValueError, match=r"agent.init_policy: the policy's actor has a linear skip path, this one "
+                                         r"none \(agent.actor_skip\)"):
+        load_actor_weights(make_agent(AgentConfig(**cfg), 10.0, 1, layout=layout).actor, program)
 
 
 def test_actor_out_init_sets_the_output_layers_range():

@@ -26,7 +26,9 @@ class AgentConfig:
     what it learns in one sea scales to calmer and rougher ones (docs/training.md);
     actor_out_init: the actor's output layer starts uniform in +-this (DDPG's 3e-3, Lillicrap et al.
     2016), so that the tanh starts unsaturated; null: PyTorch's default initialisation; actor_hidden: the
-    actor's hidden layer widths (the paper: 256, 256);
+    actor's hidden layer widths (the paper: 256, 256); actor_skip: a bias-free linear path from the features
+    to the tanh's input beside the MLP, starting at zero (DDPG and TD3): the MPC's unconstrained law is linear
+    in the state and the preview, so an imitating actor fits it there exactly (docs/training.md);
     history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
     1 = the current one only, the paper);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
@@ -53,6 +55,7 @@ class AgentConfig:
     actor_bias: bool = True
     actor_out_init: float | None = None
     actor_hidden: tuple = field(default=(256, 256))
+    actor_skip: bool = False
     history: int = 1
     policy_noise: float = 0.2
     noise_clip: float = 0.5
@@ -78,8 +81,12 @@ class AgentConfig:
         v = self.actor_out_init
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")
-        if not isinstance(self.actor_bias, bool):
-            raise ValueError(f"agent.actor_bias must be true or false, got {self.actor_bias!r}")
+        for key in ("actor_bias", "actor_skip"):
+            if not isinstance(getattr(self, key), bool):
+                raise ValueError(f"agent.{key} must be true or false, got {getattr(self, key)!r}")
+        if self.actor_skip and self.kind == "sac":
+            raise ValueError("agent.actor_skip (a linear path beside the actor's MLP) needs a deterministic actor: "
+                             f"agent.kind ddpg or td3, got {self.kind!r}")
         object.__setattr__(self, "obs_scale", tuple(float(v) for v in self.obs_scale))
         hidden = tuple(self.actor_hidden) if isinstance(self.actor_hidden, (list, tuple)) else ()
         if not hidden or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in hidden):

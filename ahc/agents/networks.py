@@ -2,7 +2,8 @@
 
 Actor: observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] (and what `ObservationLayout` adds:
 preview, drive signals, history) -> (optional fixed scaling) -> MLP 4 -> 256 -> 256 -> 1 (ReLU) ->
-``TanhModule`` to [-u_max, u_max]; with a base law (``layout.base``, `ahc.envs.base_law`) that is a residual
+``TanhModule`` to [-u_max, u_max]; with ``skip`` a bias-free linear map of the features added to the MLP's
+output (`LinearSkip`); with a base law (``layout.base``, `ahc.envs.base_law`) that is a residual
 added to the law's command, the sum clipped to [-u_max, u_max]. Critic: the observation through a 64-unit
 branch and the action through a 32-unit branch, concatenated, then 512 units, then Q (the paper's text); ``critic:
 paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
@@ -92,6 +93,20 @@ def _actor_mlp(n_obs: int, n_out: int, hidden: Sequence[int], bias: bool, out_in
     return mlp
 
 
+class LinearSkip(nn.Module):
+    """mlp(x) + W x: the actor's MLP beside a bias-free linear map of its input, W starting at zero, so that an
+    actor imitating a law that is linear where its constraints are inactive (the MPC's) fits it there exactly."""
+
+    def __init__(self, mlp: nn.Module, n_in: int, n_out: int = 1):
+        super().__init__()
+        self.mlp = mlp
+        self.linear = nn.Linear(n_in, n_out, bias=False)
+        nn.init.zeros_(self.linear.weight)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.mlp(x) + self.linear(x)
+
+
 def clip_straight_through(u: torch.Tensor, u_max: float) -> torch.Tensor:
     """clip(u, -u_max, u_max) whose gradient is that of u: a residual keeps a gradient where the sum it adds to
     is saturated (the straight-through estimator), so that the actor can learn to leave the rail."""
@@ -112,12 +127,12 @@ class ResidualAction(nn.Module):
 
 def make_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden: Sequence[int] = (256, 256),
                layout: ObservationLayout = ObservationLayout(), features: str = "paper", bias: bool = True,
-               out_init: float | None = None):
-    """Deterministic actor: ``observation`` (layout.width) -> ``param`` (MLP) -> ``action`` (TanhModule,
-    [-u_max, u_max]); with ``layout.base`` the TanhModule's output is the ``residual`` and ``action`` its sum
-    with the base law's command (`ResidualAction`)."""
-    net = nn.Sequential(ObservationScale(obs_scale, layout, features),
-                        _actor_mlp(layout.width, 1, hidden, bias, out_init))
+               out_init: float | None = None, skip: bool = False):
+    """Deterministic actor: ``observation`` (layout.width) -> ``param`` (MLP, with ``skip`` plus a linear map of
+    the features: `LinearSkip`) -> ``action`` (TanhModule, [-u_max, u_max]); with ``layout.base`` the
+    TanhModule's output is the ``residual`` and ``action`` its sum with the base law's command (`ResidualAction`)."""
+    mlp = _actor_mlp(layout.width, 1, hidden, bias, out_init)
+    net = nn.Sequential(ObservationScale(obs_scale, layout, features), LinearSkip(mlp, layout.width) if skip else mlp)
     head = "residual" if layout.base else "action"
     modules = [TensorDictModule(net, in_keys=["observation"], out_keys=["param"]),
                TanhModule(in_keys=["param"], out_keys=[head], low=-u_max, high=u_max)]
@@ -154,30 +169,37 @@ def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) 
 class DeterministicPolicy(nn.Module):
     """A snapshot of the actor as a plain module: observation (B, n_obs) -> u_p (B, 1) in [-u_max, u_max].
 
-    The same function as the TorchRL actor (feature map, ReLU MLP, then u_max tanh; a residual one adds
-    the base law's command, the observation's last channel, and clips), written as a
+    The same function as the TorchRL actor (feature map, ReLU MLP plus the optional linear path ``skip`` (B,
+    n_obs) @ (n_obs, 1), then u_max tanh; a residual one adds the base law's command, the observation's last
+    channel, and clips), written as a
     chain of ``addmm`` on copied weights, the feature map folded into the first layer: about twice as
     fast per call as the module tree at small batches (the evaluation's 4-16 envs), free of torchrl
     for export, and unaffected by further training.
     """
 
     def __init__(self, weights: Sequence[torch.Tensor], biases: Sequence[torch.Tensor], u_max: float,
-                 residual: bool = False):
+                 residual: bool = False, skip: torch.Tensor | None = None):
         super().__init__()
         for i, (w, b) in enumerate(zip(weights, biases)):  # buffers w0, b0, w1, ...: x @ w_i + b_i
             self.register_buffer(f"w{i}", w.detach().T.contiguous())
             self.register_buffer(f"b{i}", b.detach().clone())
+        if skip is not None:  # (1, n_obs) -> buffer (n_obs, 1)
+            self.register_buffer("skip", skip.detach().T.contiguous())
         self.n_layers, self.u_max, self.residual = len(weights), float(u_max), bool(residual)
+        self.has_skip = skip is not None
 
     @classmethod
     def from_actor(cls, actor: TensorDictSequential, u_max: float) -> "DeterministicPolicy":
         net = actor[0].module
-        linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
+        mlp, skip = _mlp_and_skip(net)
+        linears = [m for m in mlp.modules() if isinstance(m, nn.Linear)]
         weights = [m.weight for m in linears]
         biases = [m.weight.new_zeros(len(m.weight)) if m.bias is None else m.bias for m in linears]
         weights[-1], biases[-1] = weights[-1][:1], biases[-1][:1]  # SAC's (loc, scale) head: loc
         weights[0] = weights[0] @ net[0].input_matrix().T  # the feature map folded into the first layer
-        return cls(weights, biases, u_max, residual=isinstance(getattr(actor[-1], "module", None), ResidualAction))
+        skip = None if skip is None else skip.weight @ net[0].input_matrix().T  # ... and into the linear path
+        return cls(weights, biases, u_max, residual=isinstance(getattr(actor[-1], "module", None), ResidualAction),
+                   skip=skip)
 
     @property
     def n_inputs(self) -> int:
@@ -190,6 +212,8 @@ class DeterministicPolicy(nn.Module):
             h = torch.addmm(buffers[f"b{i}"], h, buffers[f"w{i}"])
             if i < self.n_layers - 1:
                 h = h.relu()
+        if self.has_skip:
+            h = torch.addmm(h, observation, buffers["skip"])
         u = self.u_max * torch.tanh(h)
         if self.residual:  # the base law's command, the observation's last channel, plus the residual
             u = (u + self.u_max * observation[..., -1:]).clamp(-self.u_max, self.u_max)
@@ -202,8 +226,12 @@ def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str
     the feature map folded into its first layer is unfolded again, so the actor computes the policy's
     function. Refused, naming ``name``, where the layers' shapes or the biases differ."""
     net = actor[0].module
-    linears = [m for m in net.modules() if isinstance(m, nn.Linear)]
+    mlp, skip = _mlp_and_skip(net)
+    linears = [m for m in mlp.modules() if isinstance(m, nn.Linear)]
     buffers = dict(policy.named_buffers())
+    if (skip is not None) != ("skip" in buffers):
+        raise ValueError(f"{name}: the policy's actor has {'a' if 'skip' in buffers else 'no'} linear skip path, "
+                         f"this one {'one' if skip is not None else 'none'} (agent.actor_skip)")
     weights = [buffers.get(f"w{i}") for i in range(len(linears))]
     if any(w is None for w in weights) or f"w{len(linears)}" in buffers:
         raise ValueError(f"{name}: the policy has {sum(k.startswith('w') for k in buffers)} layers, this actor "
@@ -221,3 +249,15 @@ def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str
         layer.weight.copy_(w.T)
         if layer.bias is not None:
             layer.bias.copy_(b)
+    if skip is not None:
+        w = buffers["skip"]
+        if tuple(w.T.shape) != tuple(skip.weight.shape):
+            raise ValueError(f"{name}: the linear skip path is {tuple(w.T.shape)} in the policy but "
+                             f"{tuple(skip.weight.shape)} in this actor (its observation layout differs)")
+        skip.weight.copy_((unfold @ w.double()).to(skip.weight.dtype).T)
+
+
+def _mlp_and_skip(net: nn.Sequential) -> tuple[nn.Module, nn.Linear | None]:
+    """The actor network's MLP and its `LinearSkip` linear path (None without one)."""
+    core = net[1]
+    return (core.mlp, core.linear) if isinstance(core, LinearSkip) else (net, None)

@@ -71,9 +71,12 @@ def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "c
     exported deterministic policy, `load_actor_weights`). The Adam optimisers are fused (one kernel per
     step for all parameters: 20-25 % off an update on CPU)."""
     spec = Bounded(-u_max, u_max, shape=(1,))
-    make = make_sac_actor if cfg.kind == "sac" else make_actor
-    actor = make(u_max, cfg.obs_scale, hidden=cfg.actor_hidden, layout=layout, features=cfg.features,
-                 bias=cfg.actor_bias, out_init=cfg.actor_out_init)
+    if cfg.kind == "sac":
+        actor = make_sac_actor(u_max, cfg.obs_scale, hidden=cfg.actor_hidden, layout=layout, features=cfg.features,
+                               bias=cfg.actor_bias, out_init=cfg.actor_out_init)
+    else:
+        actor = make_actor(u_max, cfg.obs_scale, hidden=cfg.actor_hidden, layout=layout, features=cfg.features,
+                           bias=cfg.actor_bias, out_init=cfg.actor_out_init, skip=cfg.actor_skip)
     if init_policy is not None:
         if cfg.kind == "sac":
             raise ValueError("agent.init_policy starts a deterministic actor: agent.kind ddpg or td3, got 'sac'")

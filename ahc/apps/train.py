@@ -112,7 +112,8 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
                          drive=env_cfg.observe_drive, history=agent_cfg.history, teacher=teacher, follow=follow)
 
     actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
-                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init)
+                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
+                       skip=agent_cfg.actor_skip)
     table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo), run, imitation,
                     env_cfg.u_max, settle_steps(settle_s, env_cfg.dt), torch.Generator().manual_seed(seed + 5_000_011))
     return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table

@@ -3,7 +3,8 @@
 # features: paper (the observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch] as it is) or error
 # (z_w, zdot_w replaced by the compensated motion and its rate); obs_scale divides the 4 features (1 = none);
 # actor_bias: false gives a bias-free (positively homogeneous) actor; actor_out_init: the output layer's
-# initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); actor_hidden: its hidden widths; history: observation frames the networks
+# initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); actor_hidden: its hidden widths; actor_skip: a
+# linear path from the features beside the MLP (DDPG and TD3); history: observation frames the networks
 # see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); base: null, or a classical
 # law (pd | feedforward | lqi | sliding_mode) whose command the actor corrects (a residual policy);
 # actor_warmup: gradient updates in which only the critic learns; init_policy: null or a policy folder
@@ -24,6 +25,7 @@ obs_scale: [1.0, 1.0, 1.0, 1.0]
 actor_bias: true
 actor_out_init: null
 actor_hidden: [256, 256]
+actor_skip: false
 history: 1
 policy_noise: 0.2
 noise_clip: 0.5
