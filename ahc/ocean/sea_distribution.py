@@ -4,7 +4,11 @@
 random`` draws each history's sea from ``seas`` (names of the ``sea_state`` group, or ranges
 ``{hs: [lo, hi], tp: [lo, hi], spectrum, gamma}`` drawn uniformly), chosen with ``weights`` (null:
 equally), its wave heading uniformly in ``heading_deg`` [deg] and, optionally, the crane's slewing
-angle uniformly in ``slew_deg`` [deg]. A number instead of [lo, hi] fixes the value.
+angle uniformly in ``slew_deg`` [deg]. A number instead of [lo, hi] fixes the value. ``sampling: stratified``
+chooses the entries so that every prefix of the draws holds each entry in proportion to its weight within
+one (equal weights: each block of len(seas) draws is a random permutation of the entries), where ``random``
+(the default) draws them independently: a small pool, or the first histories of one (``imitation.records``),
+then covers every sea.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from ahc.config_keys import is_number, refuse_unknown, to_dict
 from ahc.ocean.spectra import SPECTRA, SeaState
 
 KINDS = ("fixed", "random")
+SAMPLINGS = ("random", "stratified")
 
 
 def _range(value, key: str, positive: bool) -> tuple[float, float]:
@@ -59,19 +64,24 @@ class SeaDraw:
 @dataclass(frozen=True)
 class TrainingSeas:
     """kind: fixed | random; seas: names (str) or `SeaRange`s; weights: one per entry (None: equal);
-    heading_deg, slew_deg: (lo, hi) [deg] (slew None: the ship group's)."""
+    heading_deg, slew_deg: (lo, hi) [deg] (slew None: the ship group's); sampling: random | stratified (how
+    the entries are chosen, `stratified_entries`)."""
 
     kind: str = "fixed"
     seas: tuple = ()
     weights: tuple[float, ...] | None = None
     heading_deg: tuple[float, float] = (135.0, 135.0)
     slew_deg: tuple[float, float] | None = None
+    sampling: str = "random"
 
     def draw(self, n: int, named: Mapping[str, SeaState], seed: int) -> list[SeaDraw]:
         """n draws from the distribution, reproducible from ``seed``; names are looked up in ``named``."""
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), 15]))
         p = None if self.weights is None else np.asarray(self.weights) / sum(self.weights)
-        entries = rng.choice(len(self.seas), size=n, p=p)
+        if self.sampling == "stratified":
+            entries = stratified_entries(n, np.full(len(self.seas), 1 / len(self.seas)) if p is None else p, rng)
+        else:
+            entries = rng.choice(len(self.seas), size=n, p=p)
         draws = []
         for i in entries:
             entry = self.seas[i]
@@ -87,6 +97,18 @@ class TrainingSeas:
         return draws
 
 
+def stratified_entries(n: int, p: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """n entry indices whose every prefix of length m holds entry j m p_j times within one: each draw takes the
+    entry furthest below its quota, ties broken at random."""
+    counts, out = np.zeros(len(p)), np.empty(n, dtype=int)
+    for i in range(n):
+        deficit = (i + 1) * p - counts
+        ties = np.flatnonzero(deficit >= deficit.max() - 1e-12)
+        out[i] = ties[rng.integers(len(ties))]
+        counts[out[i]] += 1
+    return out
+
+
 def build_training_seas(node, named: Mapping[str, SeaState], heading_deg: float) -> TrainingSeas:
     """The ``train_seas`` group's node -> `TrainingSeas` (absent: fixed); ``named`` are the sea_state
     group's entries, heading_deg the ship's (the fixed kind's heading). Errors name the key."""
@@ -97,7 +119,10 @@ def build_training_seas(node, named: Mapping[str, SeaState], heading_deg: float)
     if kind == "fixed":
         refuse_unknown(values, ("kind",), "train_seas")
         return TrainingSeas(heading_deg=(heading_deg, heading_deg))
-    refuse_unknown(values, ("kind", "seas", "weights", "heading_deg", "slew_deg"), "train_seas")
+    refuse_unknown(values, ("kind", "seas", "weights", "heading_deg", "slew_deg", "sampling"), "train_seas")
+    sampling = values.get("sampling", "random")
+    if sampling not in SAMPLINGS:
+        raise ValueError(f"train_seas.sampling must be one of {SAMPLINGS}, got {sampling!r}")
     raw = values.get("seas")
     if not isinstance(raw, (list, tuple)) or not raw:
         raise ValueError(f"train_seas.seas must be a non-empty list of sea_state names or ranges, got {raw!r}")
@@ -112,7 +137,7 @@ def build_training_seas(node, named: Mapping[str, SeaState], heading_deg: float)
     slew = values.get("slew_deg")
     heading = _range(values.get("heading_deg", heading_deg), "train_seas.heading_deg", positive=False)
     return TrainingSeas("random", seas, weights, heading,
-                        None if slew is None else _range(slew, "train_seas.slew_deg", positive=False))
+                        None if slew is None else _range(slew, "train_seas.slew_deg", positive=False), sampling)
 
 
 def _entry(value, key: str, named: Mapping[str, SeaState]) -> str | SeaRange:
