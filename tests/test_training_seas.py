@@ -51,6 +51,29 @@ def test_the_draws_have_the_configured_moments():
     assert seas.draw(5, PAPER_SEA_STATES, seed=8) != draws[:5]
 
 
+def test_stratified_sampling_holds_every_entry_in_every_prefix():
+    """sampling: stratified: in every prefix of m draws entry j appears m p_j times within one (equal weights:
+    each block of the 5 entries is a permutation of them), where independent draws of 16 from 5 entries leave
+    one out with probability 5 (4/5)^16 ~ 14 %; the ranges and headings keep their moments."""
+    entries = ["slight", "moderate", "rough", "very_rough", {"hs": [2.0, 8.0], "tp": [7.0, 13.0]}]
+    for weights, n in ((None, 5000), ([1, 1, 2, 0, 4], 4000)):
+        seas = _seas(seas=entries, weights=weights, heading_deg=[90, 180], sampling="stratified")
+        draws = seas.draw(n, PAPER_SEA_STATES, seed=3)
+        labels = ["slight", "moderate", "rough", "very_rough", "hs 2-8 m, tp 7-13 s"]
+        p = np.full(5, 0.2) if weights is None else np.asarray(weights) / sum(weights)
+        counts = np.cumsum([[d.entry == label for label in labels] for d in draws], axis=0)
+        assert np.abs(counts - np.arange(1, n + 1)[:, None] * p).max() < 1
+        if weights is None:
+            for block in range(0, 50, 5):
+                assert sorted(d.entry for d in draws[block:block + 5]) == sorted(labels)
+        headings = np.array([d.heading_deg for d in draws])
+        assert abs(headings.mean() - 135.0) < 4 * 90 / np.sqrt(12 * n)
+        assert seas.draw(n, PAPER_SEA_STATES, seed=3) == draws
+    rng = np.random.default_rng(0)
+    missed = np.mean([len(set(rng.choice(5, 16))) < 5 for _ in range(20000)])
+    assert abs(missed - 5 * 0.8 ** 16) < 0.02  # what random sampling risks, for the docstring's figure
+
+
 def test_the_shipped_group_entries_build():
     fixed = build_training_seas(OmegaConf.load(REPO / "conf" / "train_seas" / "fixed.yaml"), PAPER_SEA_STATES, 135.0)
     assert fixed == TrainingSeas(heading_deg=(135.0, 135.0))
@@ -70,6 +93,8 @@ def test_the_shipped_group_entries_build():
     ({"seas": ["slight"], "heading_deg": [180, 90]}, r"train_seas.heading_deg must be a number or \[lo, hi\]"),
     ({"seas": ["slight"], "weights": [1, 2]}, r"train_seas.weights must be null or 1 numbers >= 0"),
     ({"seas": ["slight"], "hs": 3}, r"unknown key\(s\) \['hs'\] in 'train_seas'"),
+    ({"seas": ["slight"], "sampling": "sobol"},
+     r"train_seas.sampling must be one of \('random', 'stratified'\), got 'sobol'"),
 ])
 def test_bad_training_seas_are_named(node, message):
     with pytest.raises(ValueError, match=message):
