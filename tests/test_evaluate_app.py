@@ -168,8 +168,8 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
-    # docs/training.md ("A predictor that starts at once"): on these 400 s beam seas (seed 0) td3_preview gives
-    # 97.99 / 88.75 / 70.86 / 61.73 % behind its predictor (startup_order 6), 94.76 / 85.61 / 65.85 / 55.50 % behind
+    # docs/training.md ("A linear path beside the MLP"): on these 400 s beam seas (seed 0) td3_preview gives
+    # 98.24 / 88.91 / 70.97 / 62.06 % behind its predictor (startup_order 6), 94.87 / 85.79 / 65.84 / 56.05 % behind
     # the one it was trained with (holding for the first 68.8 s), the PD 87.60 / 79.84 / 58.71 / 49.54 %
     runs = {"pd": ["controller=pd"], "td3_preview": ["controller=td3_preview"],
             "hold": ["controller=td3_preview", "controller.predictor.startup_order=0"],

@@ -78,6 +78,7 @@ agent:
   actor_hidden:
   - 512
   - 512
+  actor_skip: true
   history: 1
   policy_noise: 0.02
   noise_clip: 0.05
@@ -109,6 +110,8 @@ preview:
     fit_window: 1200.0
     refit_every: 60.0
     ridge: 1.0e-08
+    startup_order: 0
+    startup_refit_every: 5.0
 train_seas:
   kind: random
   seas:
@@ -142,6 +145,8 @@ imitation:
       fit_window: 1200.0
       refit_every: 60.0
       ridge: 1.0e-08
+      startup_order: 0
+      startup_refit_every: 5.0
     eps: 1.0e-05
     max_iter: 4000
     latency_compensation: none
