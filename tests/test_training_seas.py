@@ -69,9 +69,13 @@ def test_stratified_sampling_holds_every_entry_in_every_prefix():
         headings = np.array([d.heading_deg for d in draws])
         assert abs(headings.mean() - 135.0) < 4 * 90 / np.sqrt(12 * n)
         assert seas.draw(n, PAPER_SEA_STATES, seed=3) == draws
-    rng = np.random.default_rng(0)
-    missed = np.mean([len(set(rng.choice(5, 16))) < 5 for _ in range(20000)])
-    assert abs(missed - 5 * 0.8 ** 16) < 0.02  # what random sampling risks, for the docstring's figure
+    # what random sampling risks: 16 independent draws leave an entry out with probability (inclusion-exclusion)
+    # 5 0.8^16 - 10 0.6^16 + 10 0.4^16 - 5 0.2^16 = 0.138; the stratified draws never do
+    at_random, stratified = (_seas(seas=entries, sampling=kind) for kind in ("random", "stratified"))
+    missed = np.mean([len({d.entry for d in at_random.draw(16, PAPER_SEA_STATES, seed)}) < 5 for seed in range(2000)])
+    exact = 5 * 0.8 ** 16 - 10 * 0.6 ** 16 + 10 * 0.4 ** 16 - 5 * 0.2 ** 16
+    assert abs(missed - exact) < 4 * np.sqrt(exact * (1 - exact) / 2000)
+    assert all(len({d.entry for d in stratified.draw(16, PAPER_SEA_STATES, seed)}) == 5 for seed in range(200))
 
 
 def test_the_shipped_group_entries_build():
