@@ -139,15 +139,23 @@ def test_mpc_with_a_long_perfect_preview_reaches_the_bound_and_without_preview_i
 
 
 def test_a_batch_is_solved_as_its_runs_alone():
+    """One block-diagonal QP (`qp: batch`) stops on the whole batch's residuals, so a run moves by up to 0.2 mm
+    with its batch-mates; one QP per run (`per_run`) gives each run the states it takes alone, to rounding (the
+    batch's free response is a batched product)."""
     _, _, z, zdot = synthetic_heave({s: build_heave_model(PAPER_SEA_STATES[s], {}, {}) for s in ("moderate", "rough")},
                                     [2], 150.0, 0.1, 0.1)
     both = exogenous(("moderate", "rough"), (2, 2), z, zdot, 0.1, 0.1)
-    mpc = ModelPredictiveController(MPCConfig(horizon=20))
-    batch = run_mpc(mpc, both, WINCH).states[..., 3]
-    for b, sea in enumerate(("moderate", "rough")):
-        one = exogenous((sea,), (2,), z[b:b + 1], zdot[b:b + 1], 0.1, 0.1)
-        alone = run_mpc(mpc, one, WINCH).states[0, :, 3]
-        np.testing.assert_allclose(batch[b], alone, atol=2e-4)
+    moved = {}
+    for qp in ("batch", "per_run"):
+        mpc = ModelPredictiveController(MPCConfig(horizon=20, qp=qp))
+        batch = run_mpc(mpc, both, WINCH).states[..., 3]
+        for b, sea in enumerate(("moderate", "rough")):
+            one = exogenous((sea,), (2,), z[b:b + 1], zdot[b:b + 1], 0.1, 0.1)
+            alone = run_mpc(mpc, one, WINCH).states[0, :, 3]
+            moved[qp, sea] = np.abs(batch[b] - alone).max()
+    assert max(moved["batch", s] for s in ("moderate", "rough")) < 2e-4
+    assert max(moved["batch", s] for s in ("moderate", "rough")) > 1e-7
+    assert max(moved["per_run", s] for s in ("moderate", "rough")) < 1e-9
 
 
 def test_bad_mpc_and_oracle_settings_are_refused_by_name():
@@ -155,6 +163,8 @@ def test_bad_mpc_and_oracle_settings_are_refused_by_name():
         build_mpc({"kind": "mpc", "horizon": 0}, WINCH)
     with pytest.raises(ValueError, match="controller.preview must be one of"):
         build_mpc({"kind": "mpc", "preview": "crystal_ball"}, WINCH)
+    with pytest.raises(ValueError, match=r"controller.qp must be one of \('batch', 'per_run'\), got 'split'"):
+        build_mpc({"kind": "mpc", "qp": "split"}, WINCH)
     with pytest.raises(ValueError, match="controller.predictor"):
         build_mpc({"kind": "mpc", "predictor": {"lags": 3}}, WINCH)
     with pytest.raises(ValueError, match="oracle.overlap"):

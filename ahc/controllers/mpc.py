@@ -6,9 +6,14 @@ j = 1..H: perfect (the true future, an explicit oracle input), predicted (`ahc.p
 past measurements only) or none (the last measured heave held). It minimises
 sum_j (z_winch + z_w - r)^2 (t_k+j) + r_u sum_j u_j^2 over u_0..u_(H-1) under the exact ZOH
 winch model (gravity included, the disturbance unknown), |u_p| <= u_max and |x_p| <= x_p_max,
-applies u_0 over [t_k, t_k+1) and repeats. The QP is condensed (H variables per run) and the runs
-of a batch form one block-diagonal problem, so one OSQP call serves the batch; P and A never
+applies u_0 over [t_k, t_k+1) and repeats. The QP is condensed (H variables per run); P and A never
 change, only q and the bounds, and each solve is warm-started from the previous solution.
+
+``qp: batch`` solves the runs of a batch as one block-diagonal problem (one OSQP call); its stopping
+test is on the whole problem's residuals, so a calm sea batched with a rough one is solved to the
+rough one's scale and every run iterates as long as the slowest. ``qp: per_run`` gives each run its
+own OSQP problem: the command of a run does not depend on its batch, and the batch costs the sum of
+the runs' iterations instead of B times the largest (2.6x faster on the four seas at 135 and 90 deg).
 """
 
 from __future__ import annotations
@@ -26,12 +31,15 @@ from ahc.prediction.preview import PREVIEW_KINDS
 from ahc.winch import WinchParams
 from ahc.winch.discrete import discrete_matrices
 
+QP_KINDS = ("batch", "per_run")
+
 
 @dataclass(frozen=True)
 class MPCConfig:
     """horizon: preview and prediction steps H; dt: control step [s]; u_max: bound on |u_p|;
     r_u: weight on u_p^2 [m^2]; preview: one of `PREVIEW_KINDS`; predictor: the heave predictor of
-    preview ``predicted``; eps: OSQP's absolute/relative tolerance; max_iter: OSQP iterations per solve."""
+    preview ``predicted``; eps: OSQP's absolute/relative tolerance; max_iter: OSQP iterations per solve;
+    qp: one of `QP_KINDS` (one block-diagonal problem for the batch, or one problem per run)."""
 
     horizon: int = 50
     dt: float = 0.1
@@ -41,6 +49,7 @@ class MPCConfig:
     predictor: ARConfig = ARConfig()
     eps: float = 1e-6
     max_iter: int = 4000
+    qp: str = "batch"
 
     def __post_init__(self) -> None:
         check_tuning(self, ("dt", "u_max", "eps"), ("r_u",))
@@ -50,6 +59,8 @@ class MPCConfig:
                 raise ValueError(f"controller.{key} must be an integer >= 1, got {v!r}")
         if self.preview not in PREVIEW_KINDS:
             raise ValueError(f"controller.preview must be one of {PREVIEW_KINDS}, got {self.preview!r}")
+        if self.qp not in QP_KINDS:
+            raise ValueError(f"controller.qp must be one of {QP_KINDS}, got {self.qp!r}")
 
 
 class ModelPredictiveController:
@@ -73,21 +84,25 @@ class ModelPredictiveController:
         lag = np.arange(h)[:, None] - np.arange(h)[None, :]
         S = np.where((lag >= 0)[..., None], impulse[lag.clip(0)], 0.0)  # (H, H, 4)
         self._S_z, self._S_p = S[..., 3], S[..., 0]
-        self._solver: osqp.OSQP | None = None
+        self._solvers: list[osqp.OSQP] = []
         self._batch = 0
         self.solve_times: list[float] = []
 
     def reset(self, batch: int) -> None:
-        """Set up the block-diagonal OSQP problem of `batch` runs (matrices factorised once)."""
+        """Set up the OSQP problem(s) of `batch` runs (matrices factorised once)."""
         h, r_u = self.cfg.horizon, self.cfg.r_u
-        eye_b = sp.identity(batch, format="csc")
-        P = sp.kron(eye_b, sp.csc_matrix(2.0 * (self._S_z.T @ self._S_z + r_u * np.eye(h))), format="csc")
-        A = sp.kron(eye_b, sp.csc_matrix(np.vstack([np.eye(h), self._S_p])), format="csc")
-        self._solver = osqp.OSQP()
-        lo, hi = self._bounds(np.zeros((batch, 4)))
-        self._solver.setup(sp.triu(P, format="csc"), np.zeros(batch * h), A, lo, hi, eps_abs=self.cfg.eps,
-                           eps_rel=self.cfg.eps, max_iter=self.cfg.max_iter, warm_starting=True,
-                           polishing=False, verbose=False)
+        blocks = batch if self.cfg.qp == "batch" else 1
+        eye = sp.identity(blocks, format="csc")
+        P = sp.kron(eye, sp.csc_matrix(2.0 * (self._S_z.T @ self._S_z + r_u * np.eye(h))), format="csc")
+        A = sp.kron(eye, sp.csc_matrix(np.vstack([np.eye(h), self._S_p])), format="csc")
+        lo, hi = self._bounds(np.zeros((blocks, 4)))
+        self._solvers = []
+        for _ in range(batch // blocks):
+            solver = osqp.OSQP()
+            solver.setup(sp.triu(P, format="csc"), np.zeros(blocks * h), A, lo, hi, eps_abs=self.cfg.eps,
+                         eps_rel=self.cfg.eps, max_iter=self.cfg.max_iter, warm_starting=True, polishing=False,
+                         verbose=False)
+            self._solvers.append(solver)
         self._batch = batch
         self.solve_times = []
 
@@ -107,15 +122,20 @@ class ModelPredictiveController:
 
     def act(self, x0: np.ndarray, target: np.ndarray) -> np.ndarray:
         """u_p (B,) for winch states x0 (B, 4) and the previewed target z_winch - r at t_1..t_H (B, H) [m]."""
-        if self._solver is None or x0.shape[0] != self._batch:
+        if x0.shape[0] != self._batch:
             self.reset(x0.shape[0])
         free = self._free(x0)
         q = 2.0 * np.einsum("ji,bj->bi", self._S_z, target + free[..., 3])
         lo, hi = self._bounds(x0, free)
+        n = len(self._solvers)  # 1 block-diagonal problem, or one per run
+        q, lo, hi = q.reshape(n, -1), lo.reshape(n, -1), hi.reshape(n, -1)
         t0 = time.perf_counter()
-        self._solver.update(q=q.reshape(-1), l=lo, u=hi)
-        res = self._solver.solve(raise_error=False)  # an iteration cap still gives a usable command
+        u = []
+        for solver, q_i, lo_i, hi_i in zip(self._solvers, q, lo, hi):
+            solver.update(q=q_i, l=lo_i, u=hi_i)
+            res = solver.solve(raise_error=False)  # an iteration cap still gives a usable command
+            if res.x is None or not np.isfinite(res.x).all():
+                raise RuntimeError(f"MPC QP failed: OSQP status {res.info.status}")
+            u.append(res.x)
         self.solve_times.append(time.perf_counter() - t0)
-        if res.x is None or not np.isfinite(res.x).all():
-            raise RuntimeError(f"MPC QP failed: OSQP status {res.info.status}")
-        return np.clip(res.x.reshape(self._batch, -1)[:, 0], -self.u_max, self.u_max)
+        return np.clip(np.concatenate(u).reshape(self._batch, -1)[:, 0], -self.u_max, self.u_max)

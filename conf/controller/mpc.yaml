@@ -16,4 +16,5 @@ predictor:
   startup_refit_every: 5.0
 eps: 1.0e-6
 max_iter: 4000
+qp: batch    # batch: one block-diagonal QP for the runs | per_run: one QP per run (docs/optimal.md)
 latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)
