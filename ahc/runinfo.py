@@ -60,14 +60,26 @@ def package_versions() -> dict[str, str]:
     return out
 
 
-def git_commit() -> str | None:
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def _git(*args: str, cwd: Path) -> str | None:
     try:
-        return subprocess.run(
-            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
-            cwd=Path(__file__).resolve().parent,
-        ).stdout.strip()
+        return subprocess.run(["git", *args], capture_output=True, text=True, check=True, cwd=cwd).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
+
+
+def git_commit(cwd: Path = _PACKAGE_DIR) -> str | None:
+    """The checkout's HEAD commit, or None outside a git checkout."""
+    out = _git("rev-parse", "HEAD", cwd=cwd)
+    return None if out is None else out.strip()
+
+
+def git_dirty(cwd: Path = _PACKAGE_DIR) -> bool | None:
+    """Whether tracked files differ from HEAD (the run's code is not the commit's), or None outside a checkout."""
+    out = _git("status", "--porcelain", "--untracked-files=no", cwd=cwd)
+    return None if out is None else bool(out.strip())
 
 
 #: Keys that steer how a run is done, not what it computes: left out of `config_hash`.
@@ -94,9 +106,10 @@ def completed_run(out_dir: Path, cfg: DictConfig, result: str) -> bool:
 
 
 def write_run_record(out_dir: Path, cfg: DictConfig, seed: int) -> None:
-    """config.yaml (resolved) and run.json (seed, config hash, versions, commit, command line) in out_dir."""
+    """config.yaml (resolved) and run.json (seed, config hash, versions, commit and whether tracked files differ
+    from it, command line) in out_dir."""
     out_dir = Path(out_dir)
     atomic_write_bytes(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True).encode())
     record = {"seed": seed, "config_sha256": config_hash(cfg), "versions": package_versions(),
-              "git_commit": git_commit(), "argv": sys.argv}
+              "git_commit": git_commit(), "git_dirty": git_dirty(), "argv": sys.argv}
     atomic_write_bytes(out_dir / "run.json", json.dumps(record, indent=2).encode())
