@@ -60,6 +60,25 @@ def test_following_the_mpc_teacher_is_the_mpcs_own_closed_loop(sea):
         assert np.abs(truth.actions).max() == pytest.approx(U_MAX)
 
 
+def test_a_privileged_teacher_sees_the_true_future_over_its_first_seconds_only():
+    """mpc_teacher with privileged_s: over the first privileged_s the teacher with the predicted preview is the
+    MPC with the perfect preview, bit for bit (its own closed loop followed); after them it is not (the
+    predicted preview's MPC takes over), and privileged over the whole history it is the perfect MPC throughout."""
+    exo = _exo(120.0, seas=("rough",), heading=90.0)
+    predicted, perfect = (MPCConfig(preview=kind, eps=1e-5) for kind in ("predicted", "perfect"))
+    truth = run_mpc(ModelPredictiveController(perfect), exo, WinchParams(), 10).actions
+
+    def followed(privileged_s):
+        teacher = mpc_teacher(ModelPredictiveController(predicted), exo, privileged_s)
+        return run_actor(Linear([0.0] * 4), exo, WinchParams(), 10, U_MAX, dtype=torch.float64, teacher=teacher,
+                         follow=np.ones(1, bool)).actions
+
+    np.testing.assert_array_equal(followed(1000.0), truth)  # longer than the history: all of it
+    part = followed(80.0)
+    np.testing.assert_array_equal(part[:, :800], truth[:, :800])
+    assert np.abs(part[:, 800:] - truth[:, 800:]).max() > 0.1
+
+
 def test_dagger_labels_are_the_teachers_commands_in_the_states_the_actor_visits():
     """Not following: the actor's commands drive the winch and the teacher is asked, at every step, for its
     command in the state the actor reached."""
@@ -120,6 +139,7 @@ def test_an_actor_imitating_a_law_compensates_as_the_law():
     ({"records": 2.5}, "imitation.records must be an integer >= 1"),
     ({"duration": math.nan}, "imitation.duration must be a finite number > 0"),
     ({"lr": -1e-3}, "imitation.lr must be a finite number > 0"),
+    ({"privileged_s": -1.0}, "imitation.privileged_s must be a finite number >= 0"),
 ])
 def test_imitation_config_refuses_bad_values_by_name(values, message):
     with pytest.raises(ValueError, match=message):

@@ -193,7 +193,7 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["agent.init_policy=builtin:nothing"], "unknown builtin policy 'nothing'"),
     (["imitation=mpc", "agent.base=lqi"], "this run sets agent.base"),
     (["imitation=mpc", "actuator.latency_s=0.05"], "this run sets actuator.latency_s"),
-    (["imitation=mpc", "imitation.teacher.preview=perfect"], "sees the future heave, which this policy does not"),
+    (["imitation=mpc", "imitation.privileged_s=nan"], "imitation.privileged_s must be a finite number >= 0"),
     (["imitation=mpc", "imitation.teacher.dt=0.05"], "imitation.teacher.dt = 0.05 but this run's env.dt = 0.1"),
     (["imitation=mpc", "imitation.iterations=0"], "imitation.iterations must be an integer >= 1"),
     (["imitation=mpc", "agent=sac"], "imitation fits a deterministic actor"),

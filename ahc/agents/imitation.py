@@ -7,9 +7,13 @@ command. Each later iteration runs the actor's closed loop and asks the teacher 
 state the actor visited: the MPC's QP depends on the measured winch state and its preview only, so it labels
 any state. The actor is fitted to all pairs so far by weighted least squares on its command u_p, each pair
 weighted by 1 / (the teacher's mean square command on its history), so that a calm sea's small commands count
-as much as a rough sea's large ones (the compensation % is relative). The teacher sees nothing the actor could
-not: its preview is predicted from the same measured heave, and a perfect-preview teacher is refused unless the
-actor observes the perfect preview too.
+as much as a rough sea's large ones (the compensation % is relative).
+
+By default the teacher sees nothing the actor could not: its preview is predicted from the same measured heave.
+``privileged_s`` gives it the true future over the first seconds of each history, while its predictor starts up
+(and ``teacher.preview: perfect`` everywhere): privileged labels (Chen et al., "Learning by cheating", CoRL 2019).
+The actor still observes only its own inputs; least squares fits it to the mean of the privileged command over
+what it cannot tell apart, which is what an actor with its inputs can best do against the true future.
 """
 
 from __future__ import annotations
@@ -38,13 +42,15 @@ class ImitationConfig:
     """kind: none | dagger; teacher: the controller-group mapping of the teacher (``kind: mpc``); iterations:
     DAgger iterations (the first follows the teacher); records: the first this many training-pool histories,
     duration [s]: the first this many seconds of each (a label costs one QP solve: about 1.5 ms at the teacher's
-    eps 1e-5); epochs, lr, batch_size: the least-squares fit after each iteration (Adam, cosine-annealed lr)."""
+    eps 1e-5); privileged_s [s]: the teacher's preview is the true future over the first this many seconds of
+    each history; epochs, lr, batch_size: the least-squares fit after each iteration (Adam, cosine-annealed lr)."""
 
     kind: str = "none"
     teacher: dict | None = None
     iterations: int = 1
     records: int = 16
     duration: float = 1000.0
+    privileged_s: float = 0.0
     epochs: int = 30
     lr: float = 1e-3
     batch_size: int = 256
@@ -56,7 +62,7 @@ class ImitationConfig:
             v = getattr(self, key)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"imitation.{key} must be an integer >= 1, got {v!r}")
-        check_tuning(self, ("duration", "lr"), prefix="imitation")
+        check_tuning(self, ("duration", "lr"), ("privileged_s",), prefix="imitation")
         if self.kind == "dagger":
             teacher = self.teacher if isinstance(self.teacher, dict) else {}
             if teacher.get("kind") != "mpc":
@@ -64,13 +70,16 @@ class ImitationConfig:
                                  f"group's mpc_predicted), got {self.teacher!r}")
 
 
-def mpc_teacher(mpc, exo) -> Teacher:
+def mpc_teacher(mpc, exo, privileged_s: float = 0.0) -> Teacher:
     """The MPC's command at step k in state x, its preview of ``exo``'s heave as `run_mpc` gives it (predicted
-    from the measured heave for ``predicted``)."""
+    from the measured heave for ``predicted``), the true future instead over the first privileged_s [s]."""
     from ahc.prediction.preview import heave_preview
 
     cfg = mpc.cfg
     target = heave_preview(cfg.preview, exo.z, exo.measured_z, cfg.horizon, exo.dt, cfg.predictor)
+    privileged = min(int(round(privileged_s / exo.dt)), target.shape[1])
+    if privileged:
+        target[:, :privileged] = heave_preview("perfect", exo.z, exo.measured_z, cfg.horizon, exo.dt)[:, :privileged]
     mpc.reset(exo.z.shape[0])
     return lambda k, x: mpc.act(x, target[:, k])
 

@@ -94,9 +94,6 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
     teacher = imitation.teacher
     if agent_cfg.kind == "sac":
         raise ValueError("imitation fits a deterministic actor: agent.kind ddpg or td3, got 'sac'")
-    if teacher.get("preview") == "perfect" and not (preview.steps and preview.kind == "perfect"):
-        raise ValueError("imitation.teacher.preview = 'perfect' sees the future heave, which this policy does not "
-                         f"observe (preview: {preview.kind if preview.steps else 'none'}): use 'predicted' or 'none'")
     for key, ours in (("dt", env_cfg.dt), ("u_max", env_cfg.u_max)):
         if not math.isclose(float(teacher.get(key, ours)), ours):
             raise ValueError(f"imitation.teacher.{key} = {teacher[key]} but this run's env.{key} = {ours}")
@@ -114,8 +111,9 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
     actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
                        features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
                        skip=agent_cfg.actor_skip)
-    table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo), run, imitation,
-                    env_cfg.u_max, settle_steps(settle_s, env_cfg.dt), torch.Generator().manual_seed(seed + 5_000_011))
+    table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo, imitation.privileged_s), run,
+                    imitation, env_cfg.u_max, settle_steps(settle_s, env_cfg.dt),
+                    torch.Generator().manual_seed(seed + 5_000_011))
     return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
 
 

@@ -8,9 +8,11 @@ defaults:
 kind: dagger
 teacher:
   eps: 1.0e-5
+  qp: per_run     # one QP per history: 2.6x faster labels, each solved to its own sea's scale
 iterations: 1     # the first follows the teacher (behaviour cloning), any later the actor (DAgger)
 records: 16       # the first 16 training-pool histories ...
 duration: 1000.0  # ... their first 1000 s each: 160,000 labels an iteration
+privileged_s: 0.0 # s at the start of each history over which the teacher's preview is the true future
 epochs: 30
 lr: 1.0e-3
 batch_size: 256
