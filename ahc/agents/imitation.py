@@ -41,9 +41,10 @@ Teacher = Callable[[int, np.ndarray], np.ndarray]
 class ImitationConfig:
     """kind: none | dagger; teacher: the controller-group mapping of the teacher (``kind: mpc``); iterations:
     DAgger iterations (the first follows the teacher); records: the first this many training-pool histories,
-    duration [s]: the first this many seconds of each (a label costs one QP solve: about 1.5 ms at the teacher's
-    eps 1e-5); privileged_s [s]: the teacher's preview is the true future over the first this many seconds of
-    each history; epochs, lr, batch_size: the least-squares fit after each iteration (Adam, cosine-annealed lr)."""
+    duration [s]: the first this many seconds of each (a label costs one QP solve: about 0.5 ms at the teacher's
+    eps 1e-5 with one QP per history, bench/mpc_qp.py); privileged_s [s]: the teacher's preview is the true future
+    over the first this many seconds of each history; epochs, lr, batch_size: the least-squares fit after each
+    iteration (Adam, cosine-annealed lr)."""
 
     kind: str = "none"
     teacher: dict | None = None
