@@ -13,7 +13,8 @@ change, only q and the bounds, and each solve is warm-started from the previous 
 test is on the whole problem's residuals, so a calm sea batched with a rough one is solved to the
 rough one's scale and every run iterates as long as the slowest. ``qp: per_run`` gives each run its
 own OSQP problem: the command of a run does not depend on its batch, and the batch costs the sum of
-the runs' iterations instead of B times the largest (2.6x faster on the four seas at 135 and 90 deg).
+the runs' iterations instead of B times the largest (2-3x faster on the four seas at 135 and 90 deg,
+bench/mpc_qp.py).
 """
 
 from __future__ import annotations

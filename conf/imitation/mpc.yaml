@@ -8,7 +8,7 @@ defaults:
 kind: dagger
 teacher:
   eps: 1.0e-5
-  qp: per_run     # one QP per history: 2.6x faster labels, each solved to its own sea's scale
+  qp: per_run     # one QP per history: 2-3x faster labels, each solved to its own sea's scale
 iterations: 1     # the first follows the teacher (behaviour cloning), any later the actor (DAgger)
 records: 16       # the first 16 training-pool histories ...
 duration: 1000.0  # ... their first 1000 s each: 160,000 labels an iteration
