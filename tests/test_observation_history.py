@@ -117,3 +117,68 @@ def test_a_history_below_one_is_refused_by_name():
         history_transform(0)
     with pytest.raises(ValueError, match="env.observe_drive must be true or false, got 'yes'"):
         EnvConfig(observe_drive="yes")
+
+
+def test_the_pressure_channel_settles_at_the_payload_over_the_design_payload():
+    """With the drive still (u = 0) the payload sags until the oil holds it: dp -> m g r / (D_m k eta_m), so on a
+    5 t plant observed against the 1 t design model the channel reads 5000 / 1000 - 1 = 4 (hand calculation),
+    and 0 on the design plant."""
+    seas, seeds, z, zdot = _records(60.0)
+    exo = exogenous(seas, seeds, np.zeros_like(z), np.zeros_like(zdot), 0.1, 0.1)
+    layout = ObservationLayout(drive=True, pressure=True)
+
+    class Still(torch.nn.Module):
+        n_inputs = layout.width
+
+        def forward(self, obs):
+            return torch.zeros(obs.shape[0], 1, dtype=obs.dtype)
+
+    for payload, expected in ((1000.0, 0.0), (5000.0, 4.0)):
+        run = run_actor(Still(), exo, WinchParams(m=payload), 10, 10.0, dtype=torch.float64, drive=True,
+                        pressure=True, design=WinchParams(),
+                        teacher=lambda k, x: np.zeros(x.shape[0]))  # records the observations
+        seen = run.observations[:, :, layout.load_pressure]
+        assert seen[:, 0] == pytest.approx(-1.0)  # from rest: dp = 0
+        assert seen[:, -1] == pytest.approx(expected, abs=1e-3)
+        assert WinchParams(m=payload).holding_pressure / WinchParams().holding_pressure - 1 == pytest.approx(expected)
+
+
+def test_the_actor_loop_observes_every_channel_where_the_env_does():
+    """run_actor's observation (drive signals, load pressure, base law and two frames, with noise) equals the
+    TorchRL env's under the same linear actor, channel by channel, on a 5 t plant against the 1 t design model."""
+    from torchrl.envs import Compose
+
+    from ahc.config import base_law_spec, build_controller
+    from ahc.envs.base_law import BaseLawObservation
+    from ahc.envs.sources import RecordedSignal
+    from ahc.plant.distribution import PlantDistribution
+
+    seas, seeds, z, zdot = _records(30.0)
+    exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1, PAPER_NOISE["high"])
+    b, k = exo.z.shape
+    design, plant = WinchParams(), WinchParams(m=5000.0)
+    law = build_controller(base_law_spec("lqi", 0.1, 10.0), design)
+    layout = ObservationLayout(drive=True, pressure=True, base=True, history=2)
+    gen = torch.Generator().manual_seed(3)
+    weights = 0.3 * torch.randn(layout.width, 1, generator=gen, dtype=torch.float64)
+
+    class Linear(torch.nn.Module):
+        n_inputs = layout.width
+
+        def forward(self, obs):
+            return obs @ weights
+
+    heave = RecordedHeave(torch.as_tensor(exo.z), torch.as_tensor(exo.zdot), 0.1, random_window=False)
+    noise = RecordedSignal(torch.as_tensor(exo.noise), 0.1, random_window=False, name="noise")
+    env = HeaveCompensationEnv(heave, EnvConfig(episode_steps=k - 1, initial_state="zero", observe_drive=True,
+                                                observe_pressure=True),
+                               design, batch_size=b, noise=noise, dtype=torch.float64, seed=0,
+                               plants=PlantDistribution("random", {"m": (5000.0, 5000.0)}))
+    env = TransformedEnv(env, Compose(BaseLawObservation(law, 10.0), history_transform(2)))
+    td = env.rollout(k - 1, TensorDictModule(Linear(), ["observation"], ["action"]), break_when_any_done=False)
+    run = run_actor(Linear(), exo, plant, 10, 10.0, dtype=torch.float64, drive=True, pressure=True, history=2,
+                    design=design, base=law, teacher=lambda i, x: np.zeros(x.shape[0]))
+    np.testing.assert_allclose(td["observation"].numpy(), run.observations[:, :-1], atol=1e-8)
+    frame = run.observations[:, 1:, layout.frame:]
+    assert np.abs(frame[..., layout.swash]).max() > 0.05  # the swash moves: its channel is checked
+    assert np.abs(frame[..., layout.load_pressure]).max() > 3.0  # the 5 t payload's pressure is seen

@@ -49,6 +49,41 @@ def test_stratified_draws_put_one_plant_in_each_stratum_of_every_range():
     assert strata_m == strata_scale == [0, 1, 2, 3, 4]
 
 
+def test_a_design_share_runs_that_share_of_episodes_on_the_design_model_and_no_validation_plant():
+    """With design_share 0.3 the design model's episodes are Binomial(4000, 0.3) (2 sigma = 58), the sensor and
+    actuator groups' as they are; the others follow the range; the stratified validation draws never take it."""
+    dist = build_plant_distribution({"kind": "random", "m": [250.0, 10000.0], "sensor_scale": [0.95, 1.05],
+                                     "design_share": 0.3})
+    sensor, actuator = SensorConfig(latency_s=0.05), ActuatorConfig(latency_s=0.02)
+    draws = dist.draw(4000, WinchParams(), sensor, actuator, 0.01, torch.Generator().manual_seed(0))
+    design = [d for d in draws if d.params == WinchParams()]
+    assert abs(len(design) - 1200) < 58
+    assert all(d.sensor == sensor and d.drive_delay == 2 for d in design)
+    others = np.log([d.params.m for d in draws if d.params != WinchParams()])
+    lo, hi = math.log(250), math.log(10000)
+    scales = [d.sensor.scale for d in draws if d.params != WinchParams()]
+    assert abs(others.mean() - (lo + hi) / 2) < 0.06 and abs(np.mean(scales) - 1) < 0.003
+    validation = dist.draw(8, WinchParams(), sensor, actuator, 0.01, torch.Generator().manual_seed(0), stratified=True)
+    assert all(d.params != WinchParams() for d in validation)
+    # without a share the draws are those of a distribution without the key (runs before it reproduce)
+    plain = PlantDistribution("random", {"m": [250.0, 10000.0]})
+    zero = build_plant_distribution({"kind": "random", "m": [250.0, 10000.0], "design_share": 0.0})
+
+    def masses(dist):
+        draws = dist.draw(50, WinchParams(), sensor, actuator, 0.01, torch.Generator().manual_seed(1))
+        return [d.params.m for d in draws]
+
+    assert masses(plain) == masses(zero)
+
+
+@pytest.mark.parametrize("share", [1.0, -0.1, float("nan"), True, "half"])
+def test_a_design_share_out_of_range_is_refused_by_name(share):
+    with pytest.raises(ValueError, match=r"train_plant.design_share must be a number in \[0, 1\), got"):
+        build_plant_distribution({"kind": "random", "m": [250.0, 10000.0], "design_share": share})
+    with pytest.raises(ValueError, match="train_plant.design_share needs kind 'random'"):
+        build_plant_distribution({"kind": "fixed", "design_share": 0.5})
+
+
 def _records():
     models = {s: build_heave_model(PAPER_SEA_STATES[s], {"heading_deg": 90.0}, {}) for s in ("moderate", "rough")}
     return synthetic_heave(models, [3, 4], STEPS * DT, DT, DT)

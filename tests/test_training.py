@@ -90,7 +90,7 @@ def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
     best = validation.groupby("frames")["compensation_pct"].mean().idxmax()  # select_on=all: the mean of every run
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["frames"] == best and meta["observation"] == {"preview": 0, "drive": True, "history": 3, "base": False,
-                                                           "width": 18}
+                                                           "pressure": False, "width": 18}
     assert meta["onnx"]["n_obs"] == 18 and meta["trained_on"]["kind"] == "random"
     entities = {c.entity_path for c in rr.chunk.RrdReader(out / "learning_curve.rrd").stream()}
     assert {"/validation/moderate/90deg", "/validation/very_rough/135deg", "/learning/reward"} <= entities
@@ -412,13 +412,17 @@ def test_training_with_the_sensor_and_the_drive_late_is_evaluated_with_them(tmp_
 
 def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_path):
     """train_plant=robust with validation.plants=2: the training runs on drawn plants (policy.json records the
-    ranges), the validation runs on the design model and two drawn plants (validation_plants.csv), the
-    selection score is the worst plant's, and bad input is refused by its key before any training."""
+    ranges and the design model's share), the validation runs on the design model and two drawn plants
+    (validation_plants.csv), the selection score is the worst plant's, the policy observes the load pressure
+    (its layout recorded), and bad input is refused by its key before any training."""
     out = tmp_path / "robust"
-    proc = _train(out, "train_plant=robust", "validation.plants=2", "train.total_frames=1600", "train.eval_every=800")
+    proc = _train(out, "train_plant=robust", "validation.plants=2", "train.total_frames=1600", "train.eval_every=800",
+                  "train_plant.design_share=0.25", "env.observe_pressure=true")
     assert proc.returncode == 0, proc.stderr
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["train_plant"]["kind"] == "random" and meta["train_plant"]["m"] == [250.0, 10000.0]
+    assert meta["train_plant"]["design_share"] == 0.25
+    assert meta["observation"]["pressure"] and meta["observation"]["width"] == 5
     assert np.isfinite(pd.read_csv(out / "learning_curve.csv")["reward"]).all()
     drawn = pd.read_csv(out / "validation_plants.csv")
     assert list(drawn["plant"]) == ["plant_0", "plant_1"] and drawn["payload_kg"].between(250, 10000).all()
@@ -428,6 +432,7 @@ def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_
     assert set(validation["plant"]) == {"design", "plant_0", "plant_1"}
     assert meta["frames"] == worst.idxmax() and meta["validation_moderate_pct"] == pytest.approx(worst.max())
     for override, message in ((["train_plant.m=[2000,1000]"], "train_plant.m must be [lo, hi] with lo <= hi"),
+                              (["train_plant.design_share=1.5"], "train_plant.design_share must be a number in [0, 1)"),
                               (["train_plant=fixed"], "validation.plants draws its plants from train_plant")):
         bad = _train(tmp_path / "bad", "train_plant=robust", "validation.plants=2", *override)
         assert bad.returncode != 0 and message in bad.stderr, bad.stderr

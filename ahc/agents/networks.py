@@ -20,7 +20,7 @@ from torch import nn
 from torchrl.data import Bounded
 from torchrl.modules import MLP, ProbabilisticActor, TanhModule, TanhNormal, ValueOperator
 
-from ahc.envs.observation import BASE_CHANNELS, DRIVE_CHANNELS, ObservationLayout
+from ahc.envs.observation import MEASUREMENTS, ObservationLayout
 
 #: critic variant -> (state branch, action branch, joint layers)
 CRITICS = {
@@ -34,10 +34,10 @@ class ObservationScale(nn.Module):
     ``features='paper'``: map = identity (the observation as it is); ``'error'``: a frame's first two
     become z_w + z_winch and zdot_w + zdot_winch, the compensated motion and its rate that the reward
     measures. The scale (1 = none) has 4 numbers, one per measurement of [z_w or e, zdot_w or edot,
-    z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two and the base law's
-    command (already fractions of their limits) are not scaled. z and zdot differ by orders of magnitude
-    between sea states and the compensated motion is millimetres: a network learns faster on features of
-    order one."""
+    z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two, the load pressure
+    and the base law's command (already fractions of their limits or of the holding pressure) are not
+    scaled. z and zdot differ by orders of magnitude between sea states and the compensated motion is
+    millimetres: a network learns faster on features of order one."""
 
     def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
                  features: str = "paper"):
@@ -49,7 +49,7 @@ class ObservationScale(nn.Module):
         if features == "error":
             frame[2, 0] = frame[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
         frame_scale = torch.cat([scale, scale[2].repeat(layout.preview),
-                                 torch.ones(DRIVE_CHANNELS * layout.drive + BASE_CHANNELS * layout.base)])
+                                 torch.ones(layout.frame - MEASUREMENTS - layout.preview)])
         self.register_buffer("scale", frame_scale.repeat(layout.history))
         self.register_buffer("map", torch.block_diag(*[frame] * layout.history))
 

@@ -186,6 +186,7 @@ class Trainer:
         for name, exo, plant, delay in cases:
             rollout = run_actor(policy, exo, plant, self.env_cfg.n_substeps, self.env_cfg.u_max,
                                 preview=self.preview, drive=self.env_cfg.observe_drive,
+                                pressure=self.env_cfg.observe_pressure,
                                 history=self.agent.config.history, design=self.winch, actuator_delay=delay,
                                 base=self.base_law)
             table = metrics_table(exo, signals(exo, rollout), self.agent.config.kind, self.scenario, plant,

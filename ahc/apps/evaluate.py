@@ -139,7 +139,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
                              f"{meta.get('base')!r}")
         run = lambda exo, delay: run_actor(  # noqa: E731
             policy, exo, plant, steps, u_max, preview=preview, drive=layout.drive, history=layout.history,
-            design=winch, actuator_delay=delay, base=base)
+            design=winch, actuator_delay=delay, base=base, pressure=layout.pressure)
     h = dt / steps
     delay_substeps(sensor.latency_s, h, "sensor.latency_s")
     delay = delay_substeps(actuator.latency_s, h, "actuator.latency_s")

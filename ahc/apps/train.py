@@ -106,7 +106,8 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
 
     def run(policy, exo, teacher, follow):
         return run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
-                         drive=env_cfg.observe_drive, history=agent_cfg.history, teacher=teacher, follow=follow)
+                         drive=env_cfg.observe_drive, history=agent_cfg.history, teacher=teacher, follow=follow,
+                         pressure=env_cfg.observe_pressure)
 
     actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
                        features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
@@ -197,7 +198,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     base_spec = None if agent_cfg.base is None else base_law_spec(agent_cfg.base, env_cfg.dt, env_cfg.u_max)
     base_law = None if base_spec is None else build_controller(base_spec, winch)  # on the design winch
     layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history,
-                               base=base_law is not None)
+                               base=base_law is not None, pressure=env_cfg.observe_pressure)
     init = initial_policy(agent_cfg.init_policy, env_cfg, layout, base_spec)
     imitation = build_imitation(cfg.get("imitation"))
     if imitation.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor
@@ -213,7 +214,9 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,
             "preview": preview.to_dict(), "observation": layout.to_dict(), "estimator": dataclasses.asdict(estimator),
             "sensor": {"latency_s": sensor.latency_s, "scale": sensor.scale}, "actuator": dataclasses.asdict(actuator),
-            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()}}, "base": base_spec,
+            "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()},
+                            **({"design_share": plants.design_share} if plants.design_share else {})},
+            "base": base_spec,
             "init_policy": agent_cfg.init_policy, "imitation": dataclasses.asdict(imitation)}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
@@ -254,7 +257,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         exo = held_out(cfg.final, "final")
         rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
                             drive=env_cfg.observe_drive, history=agent_cfg.history, actuator_delay=drive_delay,
-                            base=base_law)
+                            base=base_law, pressure=env_cfg.observe_pressure)
         name = agent_cfg.kind if estimator.kind == "none" else f"{agent_cfg.kind}+{estimator.kind}"  # as ahc-evaluate
         table = metrics_table(exo, signals(exo, rollout), name, Scenario(), winch, env_cfg.u_max, settle_s)
         table = with_oracle(table, exo, build_oracle(cfg.get("oracle"), env_cfg.dt, env_cfg.u_max, settle_s), winch)

@@ -11,7 +11,9 @@ z_w - r and zdot_w - rdot, so a 4-input policy compensates about the reference, 
 computed from z_w + z_winch - r. A heave source with a preview (`RecordedHeave(..., preview=)`)
 appends its P channels, the previewed z_winch(t_k + j stride dt), to the observation: (B, 4 + P).
 ``env.observe_drive`` appends the drive's own signals after them, sat(x_p) / x_p_max and zdot_w / v_max
-(true values: the swash sensor and the drum encoder, no MRU noise), as `ahc.envs.observation` lays out.
+(true values: the swash sensor and the drum encoder, no MRU noise), and ``env.observe_pressure`` the load
+pressure against the design model's holding pressure, dp / dp_hold - 1 (the drive's pressure transducers,
+noise-free), as `ahc.envs.observation` lays out.
 ``sensor`` / ``actuator`` delay the observed heave and the commands (`ahc.envs.delays`); ``plants`` draws
 each env's winch and delays at its reset (`ahc.envs.plant_bank`, robust training).
 """
@@ -60,7 +62,8 @@ class EnvConfig:
     measures) or 'relative' (-(e / sigma_z)^2 within sigma_z, linear beyond; sigma_z the RMS heave of
     the env's episode history: the episode mean is -(1 - compensation)^2 in every sea); reward_scale
     [m]: the squared reward's scale; observe_drive: append the drive's swash angle and rope speed
-    against their limits to the observation (`ahc.envs.observation`); noise_on: which measurements the
+    against their limits to the observation (`ahc.envs.observation`); observe_pressure: append the load
+    pressure, dp / dp_hold - 1 with dp_hold the design model's holding pressure [-]; noise_on: which measurements the
     ``noise`` source's two channels are added to, 'winch' (z_w and zdot_w, the paper's placement) or 'heave'
     (z_winch and zdot_winch: the motion sensor's noise, as ahc-evaluate reads it behind an estimator).
     """
@@ -75,6 +78,7 @@ class EnvConfig:
     reward: str = "paper"
     reward_scale: float = 0.05
     observe_drive: bool = False
+    observe_pressure: bool = False
     noise_on: str = "winch"
 
     def __post_init__(self) -> None:
@@ -98,8 +102,9 @@ class EnvConfig:
             raise ValueError(f"env.reward must be one of {REWARDS}, got {self.reward!r}")
         if self.noise_on not in NOISE_CHANNELS:
             raise ValueError(f"env.noise_on must be one of {NOISE_CHANNELS}, got {self.noise_on!r}")
-        if not isinstance(self.observe_drive, bool):
-            raise ValueError(f"env.observe_drive must be true or false, got {self.observe_drive!r}")
+        for key in ("observe_drive", "observe_pressure"):
+            if not isinstance(getattr(self, key), bool):
+                raise ValueError(f"env.{key} must be true or false, got {getattr(self, key)!r}")
 
 
 @dataclass
@@ -192,9 +197,11 @@ class HeaveCompensationEnv(EnvBase):
                            real({"squared": config.reward_scale, "relative": 1.0}.get(config.reward, 0.0)))
         self.rng = torch.Generator()
         self.n_preview = int(getattr(heave, "preview_channels", 0))
-        self.layout = ObservationLayout(preview=self.n_preview, drive=config.observe_drive)
+        self.layout = ObservationLayout(preview=self.n_preview, drive=config.observe_drive,
+                                        pressure=config.observe_pressure)
         self._drive_scale = torch.tensor([[1.0 / winch.x_p_max], [1.0 / winch.max_rope_speed]], dtype=dtype,
                                          device=self.device)
+        self._dp_hold = winch.holding_pressure / PRESSURE_SCALE  # [MPa], the design model's
         self._make_specs(batch_size)
         b, dev = batch_size, self.device
         # Heave records one sample longer than the episode when the rate is a forward difference.
@@ -327,8 +334,7 @@ class HeaveCompensationEnv(EnvBase):
         self._now.x = x_out.T
         if self.config.reward == "relative":  # the kernel's squared reward at scale 1, divided per env
             reward = relative_reward(reward / self._sigma[:, None].square())
-        if self.config.observe_drive:
-            obs = torch.cat([obs, self._drive(x_out)])
+        obs = self._drive_signals(obs, x_out)
         return TensorDict(
             {"observation": obs.T, "winch_state": self._now.x, "heave": heave.T, "time": self._time(),
              "reference": ref.T, "done": truncated, "terminated": torch.zeros_like(truncated),
@@ -336,10 +342,16 @@ class HeaveCompensationEnv(EnvBase):
             batch_size=self.batch_size, device=self.device,
         )
 
-    def _drive(self, x: torch.Tensor) -> torch.Tensor:
-        """(2, B) the drive's signals from states x (4, B): sat(x_p) / x_p_max and zdot_w / v_max."""
-        lim = self.winch_params.x_p_max
-        return torch.stack([x[0].clamp(-lim, lim), x[2]]) * self._drive_scale
+    def _drive_signals(self, obs: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
+        """obs (n, B) with the drive's signals from states x (4, B) appended as the config asks:
+        sat(x_p) / x_p_max and zdot_w / v_max, then dp / dp_hold - 1."""
+        parts = [obs]
+        if self.config.observe_drive:
+            lim = self.winch_params.x_p_max
+            parts.append(torch.stack([x[0].clamp(-lim, lim), x[2]]) * self._drive_scale)
+        if self.config.observe_pressure:
+            parts.append(x[1:2] / self._dp_hold - 1.0)
+        return torch.cat(parts) if len(parts) > 1 else obs
 
     def _time(self) -> torch.Tensor:
         """(B, 1) each env's current time [s]."""
@@ -423,8 +435,7 @@ class HeaveCompensationEnv(EnvBase):
         measured = torch.stack([z_w, zdot_w, z_heave, rate_obs])
         if self._preview is not None:
             measured = torch.cat([measured, self._history(self._preview)])
-        if self.config.observe_drive:
-            measured = torch.cat([measured, self._drive(self._now.x.T)])
+        measured = self._drive_signals(measured, self._now.x.T)
         return TensorDict(
             {
                 # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1

@@ -4,10 +4,12 @@ One frame at t_k is ``[z_w - r, zdot_w - rdot, z_winch, zdot_winch]`` (eq. 24, t
 the winch's rope measurements) [m, m/s], then the heave preview's P samples [m] (if any), then the
 drive's own two signals (if ``drive``): the swash angle against its bound, sat(x_p) / x_p_max [-], and
 the rope speed against its limit, zdot_w / v_max [-] (v_max = `WinchParams.max_rope_speed`, 1.125 m/s
-for Table 2), then (if ``base``) the command of the classical law a residual policy corrects, u_base / u_max
-[-] (`ahc.envs.base_law`). A policy with ``history`` H > 1 sees the last H frames side by side, oldest first,
-newest (t_k) last, as TorchRL's ``CatFrames`` stacks them; before H frames exist the first one is
-repeated (``CatFrames``' padding "same").
+for Table 2), then (if ``pressure``) the load pressure against the design model's holding pressure,
+dp / dp_hold - 1 [-] (0 with the design payload at rest: `WinchParams.holding_pressure`, 9.4 MPa for
+Table 2's 1 t; another payload holds at m / m_design - 1), then (if ``base``) the command of the
+classical law a residual policy corrects, u_base / u_max [-] (`ahc.envs.base_law`). A policy with
+``history`` H > 1 sees the last H frames side by side, oldest first, newest (t_k) last, as TorchRL's
+``CatFrames`` stacks them; before H frames exist the first one is repeated (``CatFrames``' padding "same").
 """
 
 from __future__ import annotations
@@ -18,32 +20,46 @@ from torchrl.envs import CatFrames
 
 MEASUREMENTS = 4
 DRIVE_CHANNELS = 2
+PRESSURE_CHANNELS = 1
 BASE_CHANNELS = 1
 
 
 @dataclass(frozen=True)
 class ObservationLayout:
-    """preview: heave-preview samples per frame; drive: the drive's two channels per frame; base: the base
-law's command as the frame's last channel; history: frames stacked (1: the current one only)."""
+    """preview: heave-preview samples per frame; drive: the drive's two channels per frame; pressure: the
+load pressure's channel; base: the base law's command as the frame's last channel; history: frames stacked
+(1: the current one only)."""
 
     preview: int = 0
     drive: bool = False
     history: int = 1
     base: bool = False
+    pressure: bool = False
 
     def __post_init__(self) -> None:
         for key, low in (("preview", 0), ("history", 1)):
             v = getattr(self, key)
             if isinstance(v, bool) or not isinstance(v, int) or v < low:
                 raise ValueError(f"observation {key} must be an integer >= {low}, got {v!r}")
-        for key in ("drive", "base"):
+        for key in ("drive", "base", "pressure"):
             if not isinstance(getattr(self, key), bool):
                 raise ValueError(f"observation {key} must be true or false, got {getattr(self, key)!r}")
 
     @property
     def frame(self) -> int:
         """Features of one frame."""
-        return MEASUREMENTS + self.preview + DRIVE_CHANNELS * self.drive + BASE_CHANNELS * self.base
+        return (MEASUREMENTS + self.preview + DRIVE_CHANNELS * self.drive + PRESSURE_CHANNELS * self.pressure
+                + BASE_CHANNELS * self.base)
+
+    @property
+    def swash(self) -> int:
+        """Index of the swash channel in a frame (with ``drive``; the rope speed's is the next)."""
+        return MEASUREMENTS + self.preview
+
+    @property
+    def load_pressure(self) -> int:
+        """Index of the load pressure's channel in a frame (with ``pressure``)."""
+        return MEASUREMENTS + self.preview + DRIVE_CHANNELS * self.drive
 
     @property
     def width(self) -> int:
@@ -56,22 +72,25 @@ law's command as the frame's last channel; history: frames stacked (1: the curre
             parts.append(f"{self.preview} preview samples")
         if self.drive:
             parts.append("2 drive signals (x_p / x_p_max, zdot_w / v_max)")
+        if self.pressure:
+            parts.append("the load pressure (dp / dp_hold - 1)")
         if self.base:
             parts.append("the base law's command (u_base / u_max)")
         return f"{self.width} inputs = " + ", ".join(parts)
 
     def to_dict(self) -> dict:
         return {"preview": self.preview, "drive": self.drive, "history": self.history, "base": self.base,
-                "width": self.width}
+                "pressure": self.pressure, "width": self.width}
 
     @classmethod
     def from_meta(cls, meta: dict) -> "ObservationLayout":
         """The layout a policy.json records (``observation``); a policy exported before the entry existed
-        observes the 4 measurements and its preview; one from before ``base``, no base law."""
+        observes the 4 measurements and its preview; one from before ``base`` or ``pressure``, neither."""
         entry = meta.get("observation")
         if entry is None:
             return cls(preview=int((meta.get("preview") or {}).get("steps", 0)))
-        return cls(int(entry["preview"]), bool(entry["drive"]), int(entry["history"]), bool(entry.get("base", False)))
+        return cls(int(entry["preview"]), bool(entry["drive"]), int(entry["history"]), bool(entry.get("base", False)),
+                   bool(entry.get("pressure", False)))
 
 
 def history_transform(history: int) -> CatFrames:

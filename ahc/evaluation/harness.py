@@ -37,7 +37,7 @@ from ahc.optimal.oracle import OracleConfig, oracle_rollout, settle_steps
 from ahc.prediction.preview import PreviewConfig
 from ahc.sensor.mru import MruModel
 from ahc.signals import FlatSpectrum, OffsetProfile, band_limited
-from ahc.winch import WinchParams
+from ahc.winch import PRESSURE_SCALE, WinchParams
 
 
 @dataclass(frozen=True)
@@ -230,26 +230,27 @@ def run_actor(
     u_max: float = 10.0, dtype: torch.dtype = torch.float32, preview: PreviewConfig | None = None,
     drive: bool = False, history: int = 1, design: WinchParams | None = None, actuator_delay: int = 0,
     base: LinearLaw | None = None, teacher: Callable[[int, np.ndarray], np.ndarray] | None = None,
-    follow: np.ndarray | None = None,
+    follow: np.ndarray | None = None, pressure: bool = False,
 ) -> Rollout:
     """The closed loop of a plain module observation (B, n_obs) -> u_p (B, 1) (a trained actor) at
     exo.dt, from rest: the env's semantics (observation [z_w - r, zdot_w - rdot, z_winch, zdot_winch]
     with noise and the sensed heave, u clipped to u_max, n_substeps winch sub-steps, then the heave
     preview of `preview`, predicted from the measured heave z_winch + noise, then with ``drive`` the
-    drive's signals, and ``history`` frames stacked as `ahc.envs.observation` lays out) without its
-    per-step TensorDict overhead. An actor whose input width (``n_inputs``) differs from that layout is
-    refused. winch: the plant simulated; design (default: the plant): the model whose x_p_max and rope
-    speed scale the drive's signals; actuator_delay: sub-steps from a command to the swash; base: the law
-    whose command a residual policy corrects (`ahc.envs.base_law`, the same recursion; the caller builds it on
-    the design model). teacher: a callable (k, state (B, 4) float64) -> command (B,) queried at every step
-    (imitation, `ahc.agents.imitation`); the rollout then keeps the observations and the teacher's commands,
-    and the runs where ``follow`` (B,) bool is true apply the teacher's command instead of the actor's."""
+    drive's signals, with ``pressure`` the load pressure, and ``history`` frames stacked as
+    `ahc.envs.observation` lays out) without its per-step TensorDict overhead. An actor whose input width
+    (``n_inputs``) differs from that layout is refused. winch: the plant simulated; design (default: the
+    plant): the model whose x_p_max, rope speed and holding pressure scale the drive's signals;
+    actuator_delay: sub-steps from a command to the swash; base: the law whose command a residual policy
+    corrects (`ahc.envs.base_law`, the same recursion; the caller builds it on the design model). teacher:
+    a callable (k, state (B, 4) float64) -> command (B,) queried at every step (imitation,
+    `ahc.agents.imitation`); the rollout then keeps the observations and the teacher's commands, and the
+    runs where ``follow`` (B,) bool is true apply the teacher's command instead of the actor's."""
     from ahc.controllers.policy import LinearLawModule
     from ahc.plant import CommandQueue
     from ahc.winch import WinchStepper
 
     steps = preview.steps if preview is not None else 0
-    layout = ObservationLayout(preview=steps, drive=drive, history=history, base=base is not None)
+    layout = ObservationLayout(preview=steps, drive=drive, history=history, base=base is not None, pressure=pressure)
     needs = getattr(actor, "n_inputs", layout.width)
     if needs != layout.width:
         raise ValueError(f"the policy takes {needs} inputs but this evaluation gives it {layout.describe()}: "
@@ -280,6 +281,11 @@ def run_actor(
         rope[2, 1] = 1.0 / (design or winch).max_rope_speed
         offset = torch.cat([offset, torch.zeros(k, b, 2, dtype=dtype)], dim=-1)
         select = torch.cat([select, rope], dim=1)
+    if pressure:  # dp / dp_hold - 1, dp [MPa] the state's second entry
+        load = torch.zeros(4, 1, dtype=dtype)
+        load[1, 0] = PRESSURE_SCALE / (design or winch).holding_pressure
+        offset = torch.cat([offset, torch.full((k, b, 1), -1.0, dtype=dtype)], dim=-1)
+        select = torch.cat([select, load], dim=1)
     if base is not None:  # u_base / u_max, set below
         if not math.isclose(base.dt, exo.dt, rel_tol=1e-9):
             raise ValueError(f"base law {base.name} runs at dt = {base.dt} s but the signals are at {exo.dt} s")
@@ -293,7 +299,7 @@ def run_actor(
     states = torch.empty(k, b, 4, dtype=dtype)
     actions = torch.empty(k, b, dtype=dtype)
     frames = None  # (b, history, frame): the last frames, oldest first
-    lim, scale, swash = winch.x_p_max, (design or winch).x_p_max, layout.frame - 2
+    lim, scale, swash = winch.x_p_max, (design or winch).x_p_max, layout.swash
     sent = CommandQueue(actuator_delay, n_substeps)
     if teacher is not None:
         seen, taught = torch.empty(k, b, layout.width, dtype=dtype), torch.empty(k, b, dtype=dtype)
@@ -367,7 +373,7 @@ def run_mpc(mpc: ModelPredictiveController, exo: Exogenous, winch: WinchParams =
 def run_policy(
     policy, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1, u_max: float = 10.0,
     transform=None, dtype: torch.dtype = torch.float64, preview: PreviewConfig | None = None,
-    drive: bool = False, estimator=None,
+    drive: bool = False, estimator=None, pressure: bool = False,
 ) -> Rollout:
     """The closed loop of any TorchRL policy through `HeaveCompensationEnv` at exo.dt, from rest.
 
@@ -375,6 +381,7 @@ def run_policy(
     `ahc.envs.observation.history_transform` for a policy with history). Slower than `run_law`
     (the env's per-step overhead, docs/benchmarks.md) but it runs whatever acts on the env's keys.
     preview: the heave preview appended to the observation (as `run_actor`); drive: the drive's signals too;
+    pressure: the load pressure too;
     estimator: a `KalmanHeaveEstimator` the env's observation goes through (`ahc.envs.heave_estimate`, as
     ahc-train trains behind it), the noise then on the heave channels (run_actor behind `with_estimate`).
     """
@@ -388,7 +395,7 @@ def run_policy(
                          "or an estimator, needs run_actor or run_law")
     b, k = exo.z.shape
     cfg = EnvConfig(dt=exo.dt, n_substeps=n_substeps, u_max=u_max, episode_steps=k - 1, initial_state="zero",
-                    observe_drive=drive, noise_on="winch" if estimator is None else "heave")
+                    observe_drive=drive, observe_pressure=pressure, noise_on="winch" if estimator is None else "heave")
 
     def record(x, name):
         return None if x is None else RecordedSignal(torch.as_tensor(x), exo.dt, random_window=False, name=name)

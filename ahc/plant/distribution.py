@@ -6,6 +6,8 @@ draws, for every env at every reset, each key of ``ranges`` from its [lo, hi]: a
 log-uniformly when lo > 0 (payload, bulk modulus and time constants are scales), else uniformly (leakage);
 ``sensor_latency_s`` and ``actuator_latency_s`` [s] uniformly, rounded to the plant sub-step;
 ``sensor_scale`` [-] uniformly. A key left out keeps the design model's (or the group's) value.
+``design_share`` (0 by default) is the probability that an episode runs the design model with the sensor
+and actuator groups as they are instead of a draw (validation plants always draw).
 """
 
 from __future__ import annotations
@@ -42,16 +44,24 @@ class PlantDraw:
 
 @dataclass(frozen=True)
 class PlantDistribution:
-    """kind: ``fixed`` or ``random``; ranges: {key: (lo, hi)} (see the module)."""
+    """kind: ``fixed`` or ``random``; ranges: {key: (lo, hi)}; design_share [-]: the share of episodes on the
+    design model (see the module)."""
 
     kind: str = "fixed"
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    design_share: float = 0.0
 
     def __post_init__(self) -> None:
         if self.kind not in DISTRIBUTION_KINDS:
             raise ValueError(f"train_plant.kind must be one of {DISTRIBUTION_KINDS}, got {self.kind!r}")
         if self.kind == "fixed" and self.ranges:
             raise ValueError(f"train_plant.kind = 'fixed' draws nothing: drop {sorted(self.ranges)} or use 'random'")
+        share = self.design_share
+        if not (is_number(share) and math.isfinite(share) and 0 <= share < 1):
+            raise ValueError(f"train_plant.design_share must be a number in [0, 1), got {share!r}")
+        if self.kind == "fixed" and share:
+            raise ValueError("train_plant.design_share needs kind 'random' (kind 'fixed' runs the design model always)")
+        object.__setattr__(self, "design_share", float(share))
         refuse_unknown(dict(self.ranges), RANDOM_KEYS, "train_plant")
         clean = {}
         for key, value in self.ranges.items():
@@ -72,13 +82,19 @@ class PlantDistribution:
              generator: torch.Generator, stratified: bool = False) -> list[PlantDraw]:
         """n episodes' plants; substep_s [s]: the plant sub-step the delays are rounded to; stratified: a Latin
         hypercube (each key's n draws one in each of n equal strata of its range, the strata shuffled per key),
-        so that a few validation plants cover every range."""
+        so that a few validation plants cover every range, and never the design model by ``design_share``."""
         u = torch.rand(n, len(self.ranges), generator=generator, dtype=torch.float64)
         if stratified:
             strata = torch.stack([torch.randperm(n, generator=generator) for _ in self.ranges], dim=1)
             u = (strata + u) / n
+        # drawn only with a share, so that the draws without one are those of the runs before the key
+        on_design = (torch.rand(n, generator=generator, dtype=torch.float64) < self.design_share).tolist() \
+            if self.design_share and not stratified else [False] * n
         draws = []
         for i in range(n):
+            if on_design[i]:
+                draws.append(PlantDraw(design, sensor, round(actuator.latency_s / substep_s)))
+                continue
             values = {}
             for j, (key, (lo, hi)) in enumerate(self.ranges.items()):
                 log = key in PLANT_KEYS and lo > 0
@@ -101,5 +117,5 @@ class PlantDistribution:
 def build_plant_distribution(node: Mapping | Any) -> PlantDistribution:
     """The ``train_plant`` group: ``kind`` and, for ``random``, a [lo, hi] per key to draw."""
     values = to_dict(node or {})
-    kind = values.pop("kind", "fixed")
-    return PlantDistribution(kind, {k: v for k, v in values.items() if v is not None})
+    kind, share = values.pop("kind", "fixed"), values.pop("design_share", 0.0)
+    return PlantDistribution(kind, {k: v for k, v in values.items() if v is not None}, share)
