@@ -10,8 +10,8 @@ Outside ahc: ``torch.export.load("policy.pt2").module()(obs)``, or with numpy an
 ``InferenceSession("policy.onnx").run(["action"], {"observation": obs})`` (docs/deployment.md).
 The observation (B, n_obs) float32, any batch size, is the env's [z_w - r, zdot_w - rdot, z_winch,
 zdot_winch] [m, m/s] at t_k, followed by the heave preview that ``policy.json``'s ``preview``
-describes (`ahc.prediction.PreviewConfig`) if it has one, the drive's signals and the frames of
-history that its ``observation`` entry records (`ahc.envs.observation.ObservationLayout`); the action
+describes (`ahc.prediction.PreviewConfig`) if it has one, the drive's signals, the load pressure and
+the frames of history that its ``observation`` entry records (`ahc.envs.observation.ObservationLayout`); the action
 u_p (B, 1) in [-u_max, u_max] is held over dt. `export_onnx` adds policy.onnx to a folder that only has policy.pt2.
 """
 
