@@ -6,16 +6,19 @@ import pytest
 import torch
 from tensordict import TensorDict
 from tensordict.nn import TensorDictModule
-from torchrl.envs import TransformedEnv
+from torchrl.envs import Compose, TransformedEnv
 
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import export_policy
 from ahc.agents.networks import ObservationScale
-from ahc.config import build_heave_model
+from ahc.config import base_law_spec, build_controller, build_heave_model
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.base_law import BaseLawObservation
 from ahc.envs.observation import ObservationLayout, history_transform
+from ahc.envs.sources import RecordedSignal
 from ahc.evaluation.harness import exogenous, run_actor, run_policy, synthetic_heave
 from ahc.ocean.spectra import PAPER_SEA_STATES
+from ahc.plant.distribution import PlantDistribution
 from ahc.signals import PAPER_NOISE
 from ahc.winch import WinchParams
 
@@ -146,13 +149,6 @@ def test_the_pressure_channel_settles_at_the_payload_over_the_design_payload():
 def test_the_actor_loop_observes_every_channel_where_the_env_does():
     """run_actor's observation (drive signals, load pressure, base law and two frames, with noise) equals the
     TorchRL env's under the same linear actor, channel by channel, on a 5 t plant against the 1 t design model."""
-    from torchrl.envs import Compose
-
-    from ahc.config import base_law_spec, build_controller
-    from ahc.envs.base_law import BaseLawObservation
-    from ahc.envs.sources import RecordedSignal
-    from ahc.plant.distribution import PlantDistribution
-
     seas, seeds, z, zdot = _records(30.0)
     exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1, PAPER_NOISE["high"])
     b, k = exo.z.shape

@@ -92,11 +92,8 @@ class PlantDistribution:
             if self.design_share and not stratified else [False] * n
         draws = []
         for i in range(n):
-            if on_design[i]:
-                draws.append(PlantDraw(design, sensor, round(actuator.latency_s / substep_s)))
-                continue
-            values = {}
-            for j, (key, (lo, hi)) in enumerate(self.ranges.items()):
+            values = {}  # on the design model none is drawn: every key keeps the design model's or group's value
+            for j, (key, (lo, hi)) in enumerate(() if on_design[i] else self.ranges.items()):
                 log = key in PLANT_KEYS and lo > 0
                 v = math.exp(math.log(lo) + (math.log(hi) - math.log(lo)) * u[i, j].item()) if log \
                     else lo + (hi - lo) * u[i, j].item()
