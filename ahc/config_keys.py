@@ -26,3 +26,18 @@ def refuse_unknown(values: Mapping, allowed, key: str) -> None:
 def is_number(v: Any) -> bool:
     """An int or float config value (a bool, which YAML's true would give, is not one)."""
     return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def in_order_of(config: DictConfig, template: DictConfig) -> DictConfig:
+    """``config`` with every mapping's keys in ``template``'s order (keys it lacks after them, as they come),
+    interpolations kept. A checkpoint stores its config with sorted keys, and the order of a mapping is
+    meaning here (a sea state's position seeds its histories, a range's position its share of the draw)."""
+    def ordered(value, like):
+        if not isinstance(value, dict):
+            return value
+        like = like if isinstance(like, dict) else {}
+        keys = [k for k in like if k in value] + [k for k in value if k not in like]
+        return {k: ordered(value[k], like.get(k)) for k in keys}
+
+    return OmegaConf.create(ordered(OmegaConf.to_container(config, resolve=False),
+                                    OmegaConf.to_container(template, resolve=False)))

@@ -48,6 +48,7 @@ validation:             # held-out histories for policy selection (every train.e
   seeds: [1000]
   headings: null        # wave headings [deg] of the held-out histories (null: ship.heading_deg)
   plants: 0             # also on this many plants drawn from train_plant (robust); the score: the worst plant's
+  plant_ends: false     # also on each drawn key's range ends, one key at a time (<key>_lo, <key>_hi)
 final:                  # fresh histories for the selected policy's report (metrics.csv)
   duration: 10000.0
   seeds: [2000]

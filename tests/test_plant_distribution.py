@@ -49,6 +49,23 @@ def test_stratified_draws_put_one_plant_in_each_stratum_of_every_range():
     assert strata_m == strata_scale == [0, 1, 2, 3, 4]
 
 
+def test_the_range_ends_set_one_key_at_a_time_to_each_end_and_skip_the_design_models_own_value():
+    dist = PlantDistribution("random", {"m": [250.0, 10000.0], "K_oil": [4.5e8, 1.8e9], "T_w": [0.5, 2.0],
+                                        "actuator_latency_s": [0.0, 0.104], "sensor_scale": [0.95, 1.05]})
+    design, sensor = WinchParams(), SensorConfig(latency_s=0.05)
+    ends = dict(dist.range_ends(design, sensor, ActuatorConfig(), 0.01))
+    # K_oil's hi end is Table 2's 1.8e9 and the drive's lo end the actuator group's 0 s: no plant of their own
+    assert list(ends) == ["m_lo", "m_hi", "K_oil_lo", "T_w_lo", "T_w_hi", "actuator_latency_s_hi", "sensor_scale_lo",
+                          "sensor_scale_hi"]
+    assert ends["m_hi"].params == replace(design, m=10000.0) and ends["T_w_lo"].params == replace(design, T_w=0.5)
+    assert ends["K_oil_lo"].params == replace(design, K_oil=4.5e8)
+    assert ends["actuator_latency_s_hi"].drive_delay == 10  # 0.104 s rounded to whole 0.01 s sub-steps, as drawn
+    assert {e.drive_delay for k, e in ends.items() if k != "actuator_latency_s_hi"} == {0}
+    assert ends["sensor_scale_lo"].sensor == SensorConfig(latency_s=0.05, scale=0.95)  # the group's latency kept
+    assert {e.sensor for k, e in ends.items() if not k.startswith("sensor")} == {sensor}
+    assert {e.params for k, e in ends.items() if k.startswith(("sensor", "actuator"))} == {design}
+
+
 def test_a_design_share_runs_that_share_of_episodes_on_the_design_model_and_no_validation_plant():
     """With design_share 0.3 the design model's episodes are Binomial(4000, 0.3) (2 sigma = 58), the sensor and
     actuator groups' as they are; the others follow the range; the stratified validation draws never take it."""

@@ -203,10 +203,14 @@ def test_training_refuses_what_it_cannot_train(tmp_path, overrides, message):
     assert proc.returncode != 0 and message in proc.stderr, proc.stderr
 
 
-def test_a_killed_run_resumes_to_the_same_counters(tmp_path):
-    full = _train(tmp_path / "full")
+def test_a_killed_run_resumes_to_the_same_counters_histories_and_plants(tmp_path):
+    """Killed and resumed, a robust run ends at the full run's counters, on its validation plants and its final
+    histories (the checkpoint's config comes back with sorted keys: in that order the sea states would seed other
+    histories and the ranges draw other plants)."""
+    robust = ("train_plant=robust", "validation.plants=2")
+    full = _train(tmp_path / "full", *robust)
     assert full.returncode == 0, full.stderr
-    proc = _train(tmp_path / "killed", wait=False)
+    proc = _train(tmp_path / "killed", *robust, wait=False)
     deadline = time.time() + 300
     while not list((tmp_path / "killed" / "checkpoints").glob("checkpoint-*0800*")):
         assert proc.poll() is None and time.time() < deadline, proc.communicate()
@@ -222,6 +226,10 @@ def test_a_killed_run_resumes_to_the_same_counters(tmp_path):
     lines = [resumed.stdout.splitlines(), full.stdout.splitlines()]
     counters = [next(line for line in out if line.startswith("frames")).split(";")[0] for out in lines]
     assert counters[0] == counters[1] == "frames 1600, updates 1600, episodes 4"
+    pd.testing.assert_frame_equal(*(pd.read_csv(tmp_path / n / "validation_plants.csv") for n in ("full", "killed")))
+    final = [pd.read_csv(tmp_path / n / "metrics.csv").set_index("sea_state")["uncompensated_rms_m"]
+             for n in ("full", "killed")]
+    pd.testing.assert_series_equal(*final)
 
 
 def test_exported_policy_gives_the_actors_actions(tmp_path):
@@ -417,7 +425,8 @@ def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_
     (its layout recorded), and bad input is refused by its key before any training."""
     out = tmp_path / "robust"
     proc = _train(out, "train_plant=robust", "validation.plants=2", "train.total_frames=1600", "train.eval_every=800",
-                  "train_plant.design_share=0.25", "env.observe_pressure=true")
+                  "train_plant.design_share=0.25", "env.observe_pressure=true", "validation.plant_ends=true",
+                  *(f"~train_plant.{key}" for key in ("K_oil", "T_w", "sensor_latency_s", "sensor_scale")))
     assert proc.returncode == 0, proc.stderr
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["train_plant"]["kind"] == "random" and meta["train_plant"]["m"] == [250.0, 10000.0]
@@ -425,14 +434,20 @@ def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_
     assert meta["observation"]["pressure"] and meta["observation"]["width"] == 5
     assert np.isfinite(pd.read_csv(out / "learning_curve.csv")["reward"]).all()
     drawn = pd.read_csv(out / "validation_plants.csv")
-    assert list(drawn["plant"]) == ["plant_0", "plant_1"] and drawn["payload_kg"].between(250, 10000).all()
+    # the Latin hypercube's two, then the ends of the two ranges drawn (no 0 s end: that is the actuator group's)
+    assert list(drawn["plant"]) == ["plant_0", "plant_1", "m_lo", "m_hi", "actuator_latency_s_hi"]
+    assert drawn["payload_kg"].between(250, 10000).all() and list(drawn["payload_kg"][2:]) == [250, 10000, 1000]
+    assert list(drawn["actuator_latency_s"][2:]) == [0, 0, 0.1]
     validation = pd.read_csv(out / "validation.csv")
     moderate = validation[validation["sea_state"] == "moderate"]
     worst = moderate.groupby(["frames", "plant"])["compensation_pct"].mean().groupby("frames").min()
-    assert set(validation["plant"]) == {"design", "plant_0", "plant_1"}
+    assert set(validation["plant"]) == {"design", *drawn["plant"]}
     assert meta["frames"] == worst.idxmax() and meta["validation_moderate_pct"] == pytest.approx(worst.max())
     for override, message in ((["train_plant.m=[2000,1000]"], "train_plant.m must be [lo, hi] with lo <= hi"),
                               (["train_plant.design_share=1.5"], "train_plant.design_share must be a number in [0, 1)"),
-                              (["train_plant=fixed"], "validation.plants draws its plants from train_plant")):
+                              (["train_plant=fixed"], "validation.plants draws its plants from train_plant"),
+                              (["validation.plant_ends=2"], "validation.plant_ends must be true or false, got 2"),
+                              (["train_plant=fixed", "validation.plants=0", "validation.plant_ends=true"],
+                               "validation.plant_ends draws its plants from train_plant")):
         bad = _train(tmp_path / "bad", "train_plant=robust", "validation.plants=2", *override)
         assert bad.returncode != 0 and message in bad.stderr, bad.stderr

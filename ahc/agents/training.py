@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from omegaconf import OmegaConf
 from torchrl.checkpoint import Checkpoint, GlobalRNGState, RunCheckpointer, StopOnSignal
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
@@ -47,6 +48,9 @@ from ahc.winch import WinchParams
 #: What a transition keeps in the replay buffer.
 REPLAY_KEYS = ("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
                ("next", "terminated"))
+#: The checkpoint's component holding the run config as YAML, keys in composed order (torchrl stores ``config``
+#: with sorted keys, and here the order is meaning: `ahc.config_keys.in_order_of`).
+CONFIG_ORDER = "config_yaml"
 
 
 @dataclass(frozen=True)
@@ -151,11 +155,12 @@ class Trainer:
         self.checkpoint = Checkpoint(
             loss=agent.loss, actor_optim=agent.actor_optim, critic_optim=agent.critic_optim,
             target_updater=agent.target_updater, replay_buffer=self.replay, run_state=self.state,
-            rng=GlobalRNGState(), config=run_config or {}, **optional,
+            rng=GlobalRNGState(), config=run_config or {},
+            **{CONFIG_ORDER: OmegaConf.to_yaml(run_config or {})}, **optional,  # the config as composed, in order
         )
         self.checkpointer = RunCheckpointer(
             self.checkpoint, directory=self.out / "checkpoints", interval=cfg.checkpoint_every, keep_last=2,
-            optional=("replay_buffer",), resume_path=resume_path,
+            optional=("replay_buffer", CONFIG_ORDER), resume_path=resume_path,
         )
 
     def _log(self, name: str, value: float) -> None:

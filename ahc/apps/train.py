@@ -24,18 +24,19 @@ import torch
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
-from torchrl.checkpoint import resolve_checkpoint_path, resume_config
+from torchrl.checkpoint import Checkpoint, resolve_checkpoint_path, resume_config
 
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import BUILTIN
 from ahc.agents.imitation import ImitationConfig, imitate, mpc_teacher
 from ahc.agents.networks import DeterministicPolicy, make_actor
 from ahc.agents.pool import training_pool
-from ahc.agents.training import TrainConfig, Trainer
+from ahc.agents.training import CONFIG_ORDER, TrainConfig, Trainer
 from ahc.config import (
     base_law_spec, build, build_controller, build_disturbance, build_env_config, build_headings, build_heave_model,
     build_mpc, build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
+from ahc.config_keys import in_order_of
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
@@ -220,16 +221,21 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             "init_policy": agent_cfg.init_policy, "imitation": dataclasses.asdict(imitation)}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
-    n_plants = cfg.validation.get("plants", 0)
+    n_plants, ends = cfg.validation.get("plants", 0), cfg.validation.get("plant_ends", False)
     if isinstance(n_plants, bool) or not isinstance(n_plants, int) or n_plants < 0:
         raise ValueError(f"validation.plants must be an integer >= 0, got {n_plants!r}")
-    if n_plants and plants.kind == "fixed":
-        raise ValueError("validation.plants draws its plants from train_plant, which is 'fixed': use "
-                         "train_plant=robust (or kind: random), or validation.plants=0")
-    draws = plants.draw(n_plants, winch, sensor, actuator, env_cfg.dt / env_cfg.n_substeps,
-                        torch.Generator().manual_seed(int(cfg.seed) + 7_000_001), stratified=True) if n_plants else []
-    validation_plants = [(f"plant_{i}", held_out(cfg.validation, "validation", d.sensor), d)
-                         for i, d in enumerate(draws)]
+    if not isinstance(ends, bool):
+        raise ValueError(f"validation.plant_ends must be true or false, got {ends!r}")
+    for key, asked in (("plants", n_plants), ("plant_ends", ends)):
+        if asked and plants.kind == "fixed":
+            raise ValueError(f"validation.{key} draws its plants from train_plant, which is 'fixed': use "
+                             f"train_plant=robust (or kind: random), or drop validation.{key}")
+    substep_s = env_cfg.dt / env_cfg.n_substeps
+    draws = [(f"plant_{i}", d) for i, d in enumerate(plants.draw(
+        n_plants, winch, sensor, actuator, substep_s, torch.Generator().manual_seed(int(cfg.seed) + 7_000_001),
+        stratified=True))] if n_plants else []
+    draws += plants.range_ends(winch, sensor, actuator, substep_s) if ends else []
+    validation_plants = [(name, held_out(cfg.validation, "validation", d.sensor), d) for name, d in draws]
     if draws:
         atomic_write_csv(out / "validation_plants.csv", pd.DataFrame([
             {"plant": name, "payload_kg": d.params.m, "K_oil_pa": d.params.K_oil, "T_w_s": d.params.T_w,
@@ -284,7 +290,8 @@ def main(cfg: DictConfig) -> None:
     resume_path = None
     if cfg.resume:
         resume_path = resolve_checkpoint_path(to_absolute_path(str(cfg.resume)))
-        cfg = resume_config(cfg, resume_path)
+        composed = Checkpoint.read_component(resume_path, CONFIG_ORDER, default=None)  # None: an older checkpoint
+        cfg = in_order_of(resume_config(cfg, resume_path), cfg if composed is None else OmegaConf.create(composed))
         out = resume_path.parent.parent  # the resumed run's directory: checkpoints/<checkpoint>
     write_run_record(out, cfg, int(cfg.seed))
     result = train(cfg, out, resume_path, dict(HydraConfig.get().runtime.choices))

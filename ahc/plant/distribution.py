@@ -105,6 +105,28 @@ class PlantDistribution:
             draws.append(PlantDraw(params, seen, delay))
         return draws
 
+    def range_ends(self, design: WinchParams, sensor: SensorConfig, actuator: ActuatorConfig,
+                   substep_s: float) -> list[tuple[str, PlantDraw]]:
+        """Each drawn key at the lo and at the hi end of its range, one key at a time (every other key at the
+        design model's or group's value), named ``<key>_lo`` / ``<key>_hi``; an end that is the design model's
+        own value is left out. The corners a Latin hypercube of a few plants rarely reaches: validation
+        plants that guard each range's ends (the delays rounded to the plant sub-step, as drawn)."""
+        base = {"sensor_latency_s": sensor.latency_s, "actuator_latency_s": actuator.latency_s,
+                "sensor_scale": sensor.scale}
+        ends = []
+        for key, pair in self.ranges.items():
+            for side, v in zip(("lo", "hi"), pair):
+                v = round(v / substep_s) * substep_s if key in DELAY_KEYS else v
+                if math.isclose(v, getattr(design, key) if key in PLANT_KEYS else base[key], rel_tol=1e-12,
+                                abs_tol=1e-15) or (side == "hi" and pair[0] == pair[1]):
+                    continue
+                params = replace(design, **{key: v}) if key in PLANT_KEYS else design
+                seen = replace(sensor, latency_s=v if key == "sensor_latency_s" else sensor.latency_s,
+                               scale=v if key == "sensor_scale" else sensor.scale)
+                delay = round((v if key == "actuator_latency_s" else actuator.latency_s) / substep_s)
+                ends.append((f"{key}_{side}", PlantDraw(params, seen, delay)))
+        return ends
+
     @property
     def max_drive_delay_s(self) -> float | None:
         """The longest drive delay it can draw [s] (None: the actuator group's)."""
