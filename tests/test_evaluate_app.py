@@ -153,18 +153,21 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
     assert pct["ddpg_noise"] > 90 and pct["ddpg"] < pct["ddpg_noise"] - 10
 
 
-def test_the_shipped_robust_policy_holds_a_heavy_payload_where_ddpg_does_not(tmp_path):
-    # docs/robustness.md (4 seas x 3000 s, seed 6000): at 5 t ddpg_robust 92.9 %, ddpg 36.3 %; on this 400 s
-    # moderate history 96.7 and 70.9 %; on the design model it gives up about 3 points (96.7 against 99.7 %)
+def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_ddpg_does_not(tmp_path):
+    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 95.6 %, with 100 ms of drive
+    # latency 94.8 %, on the design model 98.6 % against ddpg's 99.7 %; on this 400 s moderate history 95.5 / 94.7 /
+    # 98.6 % and ddpg 70.9 / 58.4 / 99.7 %
     pct = {}
     for controller in ("ddpg", "ddpg_robust"):
-        for plant in ("nominal", "payload_5t"):
-            proc, out = _run(tmp_path, f"controller={controller}", f"plant={plant}", "sea_state=moderate",
-                             "traces=false", name=f"{controller}_{plant}")
+        for case, override in (("nominal", "plant=nominal"), ("5t", "plant=payload_5t"),
+                               ("drive_100ms", "actuator.latency_s=0.1")):
+            proc, out = _run(tmp_path, f"controller={controller}", override, "sea_state=moderate", "traces=false",
+                             name=f"{controller}_{case}")
             assert proc.returncode == 0, proc.stderr
-            pct[controller, plant] = pd.read_csv(out / "metrics.csv")["compensation_pct"].iloc[0]
-    assert pct["ddpg_robust", "payload_5t"] > 95 and pct["ddpg", "payload_5t"] < pct["ddpg_robust", "payload_5t"] - 20
-    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 4
+            pct[controller, case] = pd.read_csv(out / "metrics.csv")["compensation_pct"].iloc[0]
+    for case in ("5t", "drive_100ms"):
+        assert pct["ddpg_robust", case] > 93 and pct["ddpg", case] < pct["ddpg_robust", case] - 20
+    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 1.5
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):

@@ -54,7 +54,8 @@ env:
   kernel: auto
   reward: paper
   reward_scale: 0.05
-  observe_drive: false
+  observe_drive: true
+  observe_pressure: true
 agent:
   kind: ddpg
   critic: paper
@@ -75,12 +76,19 @@ agent:
   - 0.5
   actor_bias: false
   actor_out_init: 0.003
+  actor_hidden:
+  - 256
+  - 256
+  actor_skip: true
   history: 1
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
   alpha_init: 1.0
   alpha_lr: 0.0003
+  base: null
+  actor_warmup: 4000
+  init_policy: /work/main/runs/robust/s20/drive_pressure_skip/policy
 noise:
   kind: none
 sensor:
@@ -102,9 +110,18 @@ train_seas:
   kind: fixed
 train_plant:
   kind: random
+  design_share: 0.0
   m:
   - 250.0
   - 10000.0
+  T_w:
+  - 0.5
+  - 2.0
+  actuator_latency_s:
+  - 0.0
+  - 0.1
+imitation:
+  kind: none
 logger:
   kind: csv
   exp_name: logs
@@ -119,7 +136,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 120000
+  total_frames: 80000
   frames_per_batch: 800
   init_random_frames: 800
   utd_ratio: 1.0
@@ -128,15 +145,16 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 2500
+  eval_every: 3200
   checkpoint_every: 20000
-  select_on: moderate
+  select_on: all
 validation:
   duration: 1000.0
   seeds:
   - 1000
   headings: null
   plants: 6
+  plant_ends: true
 final:
   duration: 10000.0
   seeds:
