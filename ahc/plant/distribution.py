@@ -97,12 +97,8 @@ class PlantDistribution:
                 log = key in PLANT_KEYS and lo > 0
                 v = math.exp(math.log(lo) + (math.log(hi) - math.log(lo)) * u[i, j].item()) if log \
                     else lo + (hi - lo) * u[i, j].item()
-                values[key] = round(v / substep_s) * substep_s if key in DELAY_KEYS else v
-            params = replace(design, **{k: v for k, v in values.items() if k in PLANT_KEYS})
-            seen = replace(sensor, latency_s=values.get("sensor_latency_s", sensor.latency_s),
-                           scale=values.get("sensor_scale", sensor.scale))
-            delay = round(values.get("actuator_latency_s", actuator.latency_s) / substep_s)
-            draws.append(PlantDraw(params, seen, delay))
+                values[key] = _on_substeps(key, v, substep_s)
+            draws.append(_plant_draw(values, design, sensor, actuator, substep_s))
         return draws
 
     def range_ends(self, design: WinchParams, sensor: SensorConfig, actuator: ActuatorConfig,
@@ -116,21 +112,32 @@ class PlantDistribution:
         ends = []
         for key, pair in self.ranges.items():
             for side, v in zip(("lo", "hi"), pair):
-                v = round(v / substep_s) * substep_s if key in DELAY_KEYS else v
+                v = _on_substeps(key, v, substep_s)
                 if math.isclose(v, getattr(design, key) if key in PLANT_KEYS else base[key], rel_tol=1e-12,
                                 abs_tol=1e-15) or (side == "hi" and pair[0] == pair[1]):
                     continue
-                params = replace(design, **{key: v}) if key in PLANT_KEYS else design
-                seen = replace(sensor, latency_s=v if key == "sensor_latency_s" else sensor.latency_s,
-                               scale=v if key == "sensor_scale" else sensor.scale)
-                delay = round((v if key == "actuator_latency_s" else actuator.latency_s) / substep_s)
-                ends.append((f"{key}_{side}", PlantDraw(params, seen, delay)))
+                ends.append((f"{key}_{side}", _plant_draw({key: v}, design, sensor, actuator, substep_s)))
         return ends
 
     @property
     def max_drive_delay_s(self) -> float | None:
         """The longest drive delay it can draw [s] (None: the actuator group's)."""
         return self.ranges["actuator_latency_s"][1] if "actuator_latency_s" in self.ranges else None
+
+
+def _on_substeps(key: str, value: float, substep_s: float) -> float:
+    """A delay [s] rounded to whole plant sub-steps; any other key's value as it is."""
+    return round(value / substep_s) * substep_s if key in DELAY_KEYS else value
+
+
+def _plant_draw(values: Mapping[str, float], design: WinchParams, sensor: SensorConfig, actuator: ActuatorConfig,
+                substep_s: float) -> PlantDraw:
+    """The episode of ``values`` ({key: value}, delays on sub-steps): every key it lacks at the design model's or
+    the sensor / actuator group's value."""
+    params = replace(design, **{k: v for k, v in values.items() if k in PLANT_KEYS})
+    seen = replace(sensor, latency_s=values.get("sensor_latency_s", sensor.latency_s),
+                   scale=values.get("sensor_scale", sensor.scale))
+    return PlantDraw(params, seen, round(values.get("actuator_latency_s", actuator.latency_s) / substep_s))
 
 
 def build_plant_distribution(node: Mapping | Any) -> PlantDistribution:
