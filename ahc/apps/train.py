@@ -241,7 +241,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             {"plant": name, "payload_kg": d.params.m, "K_oil_pa": d.params.K_oil, "T_w_s": d.params.T_w,
              "leakage_m3_s_pa": d.params.k_1p + d.params.k_1m, "sensor_latency_s": d.sensor.latency_s,
              "sensor_scale": d.sensor.scale,
-             "actuator_latency_s": round(d.drive_delay * env_cfg.dt / env_cfg.n_substeps, 9)}
+             "actuator_latency_s": round(d.drive_delay * substep_s, 9)}
             for name, _, d in validation_plants]))
     trainer = Trainer(
         agent, train_cfg, env_cfg, winch, pool, held_out(cfg.validation, "validation"), out, int(cfg.seed),
