@@ -37,7 +37,10 @@ class AgentConfig:
     actor_warmup: gradient updates in which only the critic learns (the actor as initialised, e.g. a
     residual ~ 0: the critic first learns the base law's value before the actor follows its gradient);
     init_policy: null, or a policy folder (``builtin:<name>`` or a path, as ``controller.path``) whose
-    actor the training starts from (fine-tuning; its observation layout, step and bound must be this run's)."""
+    actor the training starts from (fine-tuning; its observation layout, step and bound must be this run's);
+    actor_ema: null, or the decay per actor update of an exponential moving average of the actor's weights
+    (Polyak averaging, `torch.optim.swa_utils`; 0.999: about the last 1,000 updates); the average, not the
+    actor itself, is validated, selected and exported (DDPG and TD3)."""
 
     kind: str = "ddpg"
     critic: str = "paper"
@@ -65,6 +68,7 @@ class AgentConfig:
     base: str | None = None
     actor_warmup: int = 0
     init_policy: str | None = None
+    actor_ema: float | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
@@ -78,6 +82,12 @@ class AgentConfig:
         if self.base is not None and self.kind == "sac":
             raise ValueError("agent.base (a residual on a classical law) needs a deterministic actor: "
                              f"agent.kind ddpg or td3, got {self.kind!r}")
+        v = self.actor_ema
+        if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0 < v < 1):
+            raise ValueError(f"agent.actor_ema must be null or a decay in (0, 1), got {v!r}")
+        if v is not None and self.kind == "sac":
+            raise ValueError("agent.actor_ema (an average of a deterministic actor's weights) needs agent.kind ddpg "
+                             f"or td3, got {self.kind!r}")
         v = self.actor_out_init
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")
