@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from ahc.evaluation import (
+    gain_and_timing_error,
     heave_compensation_pct,
     max_abs,
     psd,
@@ -59,6 +60,25 @@ def pm_record():
     sea = PAPER_SEA_STATES["moderate"]
     comps = sample_components(sea, 4, 10000.0, 100001, torch.Generator().manual_seed(0), omega_max=math.pi / DT)
     return sea, comps.synthesize(comps.complex_amplitude(), DT, 100001).numpy()
+
+
+@pytest.mark.parametrize("sea_state", ["slight", "rough"])
+def test_gain_and_timing_error_of_a_delayed_scaled_motion(sea_state):
+    """A compensating motion g z(t - tau), delayed exactly in each component (c_n exp(-i omega_n tau)), gives
+    timing error tau, late or early, and gain error g (1 - tau^2 w2 / 2) - 1 (the second-order term of the delay,
+    w2 = mean zdot^2 / mean z^2: 0.3 % at 0.1 s in the rough sea), in a calm and a rough sea; a perfect one zero."""
+    comps = sample_components(PAPER_SEA_STATES[sea_state], 2, 2000.0, 20001, torch.Generator().manual_seed(1),
+                              omega_max=math.pi / DT)
+    c, omega, n = comps.complex_amplitude(), comps.omega, 20001
+    z, zdot = comps.synthesize(c, DT, n).numpy(), comps.synthesize(1j * omega * c, DT, n).numpy()
+    for g, tau in ((1.0, 0.0), (1.02, 0.01), (0.97, -0.03), (1.0, 0.1)):
+        motion = g * comps.synthesize(c * torch.exp(-1j * omega * tau), DT, n).numpy()
+        gain, timing = gain_and_timing_error(z, zdot, z - motion)
+        w2 = (zdot**2).mean(-1) / (z**2).mean(-1)
+        assert gain == pytest.approx(g * (1 - tau**2 * w2 / 2) - 1, abs=2e-4)
+        assert timing == pytest.approx([tau] * 2, abs=1e-4 + 0.01 * abs(tau))
+    with pytest.raises(ValueError, match="not independent"):
+        gain_and_timing_error(np.zeros(5), np.zeros(5), np.zeros(5))
 
 
 def test_psd_parseval_on_a_pm_record(pm_record):

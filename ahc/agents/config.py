@@ -40,7 +40,10 @@ class AgentConfig:
     actor the training starts from (fine-tuning; its observation layout, step and bound must be this run's);
     actor_ema: null, or the decay per actor update of an exponential moving average of the actor's weights
     (Polyak averaging, `torch.optim.swa_utils`; 0.999: about the last 1,000 updates); the average, not the
-    actor itself, is validated, selected and exported (DDPG and TD3)."""
+    actor itself, is validated, selected and exported (DDPG and TD3);
+    critic_plant: the critic also takes each episode's drawn plant (the env's ``plant``: a privileged,
+    asymmetric critic, Pinto et al., RSS 2018), the actor still only its observation (DDPG, whose loss passes
+    the critic's own keys to its actor loss, as TorchRL 0.15's TD3 loss does not; ``train_plant.kind: random``)."""
 
     kind: str = "ddpg"
     critic: str = "paper"
@@ -69,6 +72,7 @@ class AgentConfig:
     actor_warmup: int = 0
     init_policy: str | None = None
     actor_ema: float | None = None
+    critic_plant: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in AGENTS:
@@ -91,9 +95,13 @@ class AgentConfig:
         v = self.actor_out_init
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")
-        for key in ("actor_bias", "actor_skip"):
+        for key in ("actor_bias", "actor_skip", "critic_plant"):
             if not isinstance(getattr(self, key), bool):
                 raise ValueError(f"agent.{key} must be true or false, got {getattr(self, key)!r}")
+        if self.critic_plant and self.kind != "ddpg":
+            raise ValueError("agent.critic_plant (a critic told the drawn plant) is for agent.kind ddpg (TorchRL's "
+                             f"{self.kind.upper()} loss leaves the critic's own keys out of its actor loss), got "
+                             f"{self.kind!r}")
         if self.actor_skip and self.kind == "sac":
             raise ValueError("agent.actor_skip (a linear path beside the actor's MLP) needs a deterministic actor: "
                              f"agent.kind ddpg or td3, got {self.kind!r}")

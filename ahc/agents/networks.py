@@ -62,24 +62,31 @@ class ObservationScale(nn.Module):
 
 
 class TwoBranchCritic(nn.Module):
-    """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU)."""
+    """Q(observation, action): separate state and action branches, concatenated, then the joint MLP (ReLU).
+    With ``context`` > 0 the state branch also takes the episode's plant (B, context) beside the observation's
+    features (a privileged critic: the env's ``plant``, `ahc.plant.distribution.PlantDistribution.context`)."""
 
     def __init__(self, variant: str = "paper", obs_scale: Sequence[float] = (1.0,) * 4, u_max: float = 10.0,
-                 layout: ObservationLayout = ObservationLayout(), features: str = "paper"):
+                 layout: ObservationLayout = ObservationLayout(), features: str = "paper", context: int = 0):
         super().__init__()
         if variant not in CRITICS:
             raise ValueError(f"agent.critic must be one of {list(CRITICS)}, got {variant!r}")
         state, action, joint = CRITICS[variant]
-        self.scale, self.u_max = ObservationScale(obs_scale, layout, features), float(u_max)
-        self.state = MLP(in_features=layout.width, out_features=state[-1], num_cells=list(state[:-1]),
+        self.scale, self.u_max, self.context = ObservationScale(obs_scale, layout, features), float(u_max), int(context)
+        self.state = MLP(in_features=layout.width + context, out_features=state[-1], num_cells=list(state[:-1]),
                          activation_class=nn.ReLU, activate_last_layer=True)
         self.action = MLP(in_features=1, out_features=action[-1], num_cells=list(action[:-1]),
                           activation_class=nn.ReLU, activate_last_layer=True)
         self.joint = MLP(in_features=state[-1] + action[-1], out_features=1, num_cells=list(joint),
                          activation_class=nn.ReLU)
 
-    def forward(self, observation: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        s, a = self.state(self.scale(observation)), self.action(action / self.u_max)
+    def forward(self, observation: torch.Tensor, action: torch.Tensor,
+                plant: torch.Tensor | None = None) -> torch.Tensor:
+        if (plant is None) != (self.context == 0):
+            raise ValueError(f"the critic takes {self.context} plant values and was given "
+                             f"{'none' if plant is None else plant.shape[-1]}")
+        features = self.scale(observation) if plant is None else torch.cat([self.scale(observation), plant], dim=-1)
+        s, a = self.state(features), self.action(action / self.u_max)
         return self.joint(torch.cat([s, a], dim=-1))
 
 
@@ -161,9 +168,11 @@ def make_sac_actor(u_max: float, obs_scale: Sequence[float] = (1.0,) * 4, hidden
 
 
 def make_critic(variant: str, u_max: float, obs_scale: Sequence[float] = (1.0,) * 4,
-                layout: ObservationLayout = ObservationLayout(), features: str = "paper") -> ValueOperator:
-    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, layout, features),
-                         in_keys=["observation", "action"])
+                layout: ObservationLayout = ObservationLayout(), features: str = "paper",
+                context: int = 0) -> ValueOperator:
+    """The critic on ``observation`` and ``action``, and with ``context`` > 0 on the env's ``plant`` too."""
+    return ValueOperator(TwoBranchCritic(variant, obs_scale, u_max, layout, features, context),
+                         in_keys=["observation", "action", *(["plant"] if context else [])])
 
 
 class DeterministicPolicy(nn.Module):

@@ -72,10 +72,12 @@ class Agent:
 
 
 def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu",
-               layout: ObservationLayout = ObservationLayout(), init_policy: torch.nn.Module | None = None) -> Agent:
+               layout: ObservationLayout = ObservationLayout(), init_policy: torch.nn.Module | None = None,
+               plant_keys: int = 0) -> Agent:
     """The agent of ``cfg`` for observations laid out as ``layout`` (the 4 measurements, a heave preview's,
     the drive's, frames of history); its actor (and target actor) start as ``init_policy`` if given (an
-    exported deterministic policy, `load_actor_weights`). The Adam optimisers are fused (one kernel per
+    exported deterministic policy, `load_actor_weights`); plant_keys: the keys the env's plants draw (the width
+    of its ``plant``, which the critic takes with ``agent.critic_plant``). The Adam optimisers are fused (one kernel per
     step for all parameters: 20-25 % off an update on CPU)."""
     spec = Bounded(-u_max, u_max, shape=(1,))
     if cfg.kind == "sac":
@@ -88,7 +90,11 @@ def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "c
         if cfg.kind == "sac":
             raise ValueError("agent.init_policy starts a deterministic actor: agent.kind ddpg or td3, got 'sac'")
         load_actor_weights(actor, init_policy)
-    critic = make_critic(cfg.critic, u_max, cfg.obs_scale, layout, cfg.features)
+    if cfg.critic_plant and not plant_keys:
+        raise ValueError("agent.critic_plant tells the critic each episode's drawn plant: it needs train_plant.kind "
+                         "'random' with at least one range (e.g. train_plant=robust)")
+    critic = make_critic(cfg.critic, u_max, cfg.obs_scale, layout, cfg.features,
+                         context=plant_keys if cfg.critic_plant else 0)
     alpha_optim = None
     if cfg.kind == "sac":  # the actor samples its own exploration
         loss = SACLoss(actor, critic, num_qvalue_nets=2, delay_actor=False, delay_qvalue=True,

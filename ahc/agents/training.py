@@ -45,7 +45,7 @@ from ahc.runinfo import atomic_write_csv
 from ahc.tracking import LoggerConfig, make_logger
 from ahc.winch import WinchParams
 
-#: What a transition keeps in the replay buffer.
+#: What a transition keeps in the replay buffer (and, for a critic told the plant, ``plant`` and its next).
 REPLAY_KEYS = ("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
                ("next", "terminated"))
 #: The checkpoint's component holding the run config as YAML, keys in composed order (torchrl stores ``config``
@@ -146,6 +146,7 @@ class Trainer:
         self.base_law = base_law  # the classical law a residual actor corrects (agent.base), on the design winch
         self.evaluate_start = evaluate_start  # validate the actor at frame 0 too (a residual's law, a loaded policy)
         self.state = RunState(episode_acc=[[0.0, 0.0, 0.0, 0] for _ in range(cfg.envs)])
+        self.replay_keys = REPLAY_KEYS + (("plant", ("next", "plant")) if agent.config.critic_plant else ())
         self.replay = TensorDictReplayBuffer(
             storage=LazyTensorStorage(agent.config.buffer_size), batch_size=agent.config.batch_size
         )
@@ -277,7 +278,7 @@ class Trainer:
             with stop:
                 for batch in collector:
                     self.state.frames += batch.numel()
-                    self.replay.extend(batch.reshape(-1).select(*REPLAY_KEYS))
+                    self.replay.extend(batch.reshape(-1).select(*self.replay_keys))
                     episodes = self._episodes(batch)
                     self.state.curve.extend(episodes)
                     losses = {}

@@ -209,7 +209,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         init, imitation_table = imitated_policy(imitation, agent_cfg, env_cfg, winch, pool, pool_rows, layout,
                                                 preview, spectra, settle_s, int(cfg.seed), refusals)
         atomic_write_csv(out / "imitation.csv", imitation_table)
-    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init)
+    agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init,
+                       plant_keys=len(plants.ranges))
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
             "trained_on": train_sea if train_seas.kind == "fixed" else to_dict(cfg.train_seas),
             "pool_scale": list(train_cfg.pool_scale), "seed": int(cfg.seed), "heave_rate": env_cfg.heave_rate,

@@ -15,7 +15,8 @@ appends its P channels, the previewed z_winch(t_k + j stride dt), to the observa
 pressure against the design model's holding pressure, dp / dp_hold - 1 (the drive's pressure transducers,
 noise-free), as `ahc.envs.observation` lays out.
 ``sensor`` / ``actuator`` delay the observed heave and the commands (`ahc.envs.delays`); ``plants`` draws
-each env's winch and delays at its reset (`ahc.envs.plant_bank`, robust training).
+each env's winch and delays at its reset (`ahc.envs.plant_bank`, robust training) and then reports them
+under ``plant`` (B, keys drawn), each on [-1, 1] over its range: for a privileged critic, never the actor.
 """
 
 from __future__ import annotations
@@ -240,6 +241,8 @@ class HeaveCompensationEnv(EnvBase):
             shape=(b,),
             device=dev,
         )
+        if self._bank is not None:  # each env's drawn plant (`PlantBank.context`): a privileged critic's input
+            self.observation_spec["plant"] = Unbounded(shape=(b, self._bank.context.shape[1]), dtype=f, device=dev)
         u = self.config.u_max
         self.action_spec = Bounded(-u, u, shape=(b, 1), dtype=f, device=dev)
         self.reward_spec = Unbounded(shape=(b, 1), dtype=f, device=dev)
@@ -436,18 +439,17 @@ class HeaveCompensationEnv(EnvBase):
         if self._preview is not None:
             measured = torch.cat([measured, self._history(self._preview)])
         measured = self._drive_signals(measured, self._now.x.T)
-        return TensorDict(
-            {
-                # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1
-                "observation": measured.T,
-                "winch_state": self._now.x,
-                "heave": heave.T,
-                "time": self._time(),
-                "reference": ref.T,
-                "done": truncated,
-                "terminated": torch.zeros_like(truncated),
-                "truncated": truncated,
-            },
-            batch_size=self.batch_size,
-            device=self.device,
-        )
+        out = {
+            # (B, n) views of feature-major tensors: 10x cheaper than stacking on dim -1
+            "observation": measured.T,
+            "winch_state": self._now.x,
+            "heave": heave.T,
+            "time": self._time(),
+            "reference": ref.T,
+            "done": truncated,
+            "terminated": torch.zeros_like(truncated),
+            "truncated": truncated,
+        }
+        if self._bank is not None:
+            out["plant"] = self._bank.context
+        return TensorDict(out, batch_size=self.batch_size, device=self.device)

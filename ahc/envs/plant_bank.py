@@ -27,6 +27,9 @@ class PlantBank:
                                               "train_plant.actuator_latency_s")
         self.draws: list[PlantDraw | None] = [None] * batch
         kw = dict(dtype=dtype, device=device)
+        # (B, len(ranges)): each env's drawn values on [-1, 1] (`PlantDistribution.context`), replaced, not
+        # written into, at a restart: earlier outputs hold it
+        self.context = torch.zeros(batch, len(distribution.ranges), **kw)
         # per env: the swash's sub-step law (a, b, bound), PG (n, 2) of its held-command step, and the held
         # step's feature-major maps x' = c + W_x x + W_p p + W_d d (`WinchStepper.held_maps`)
         self._a, self._b, self._lim = (torch.zeros(batch, **kw) for _ in range(3))
@@ -42,6 +45,9 @@ class PlantBank:
     def restart(self, ids: torch.Tensor, generator: torch.Generator) -> list[PlantDraw]:
         """Draw envs ``ids``' plants for their next episode."""
         draws = self.distribution.draw(len(ids), self.design, self.sensor, self.actuator, self.substep_s, generator)
+        values = [self.distribution.context(draw, self.substep_s) for draw in draws]
+        self.context = self.context.index_put((ids.to(self.context.device),),
+                                              torch.tensor(values, dtype=self.dtype, device=self.device))
         for i, draw in zip(ids.tolist(), draws):
             stepper = WinchStepper(draw.params, self.dt, self.n, dtype=self.dtype, device=self.device,
                                    check_finite=False)

@@ -1,6 +1,7 @@
 """Evaluation of heave compensation runs: metrics (paper section 5) and Rerun traces."""
 
 from ahc.evaluation.metrics import (
+    gain_and_timing_error,
     heave_compensation_pct,
     max_abs,
     psd,
@@ -13,6 +14,7 @@ from ahc.evaluation.metrics import (
 from ahc.evaluation.traces import SIGNALS, UNITS, read_traces, write_traces
 
 __all__ = [
+    "gain_and_timing_error",
     "SIGNALS",
     "UNITS",
     "heave_compensation_pct",

@@ -464,6 +464,7 @@ def metrics_table(
     keep = scored(settle_s, record_dt, k)
     sig = {name: v[:, keep] for name, v in sig.items()}
     z, err = sig["z_winch"], sig["compensated"] - sig["reference"]
+    gain_error, timing_error = metrics.gain_and_timing_error(z, exo.zdot[:, ::exo.stride][:, keep], err)
     rows = {
         "sea_state": exo.sea_states, "seed": exo.seeds, "controller": controller, "scenario": scenario.name,
         "compensation_pct": metrics.heave_compensation_pct(z, err),
@@ -472,6 +473,7 @@ def metrics_table(
         "u_saturated_pct": 100 * metrics.saturation_fraction(sig["u_p"], u_max),
         "swash_saturated_pct": 100 * metrics.saturation_fraction(sig["x_p"], winch.x_p_max),
         "rms_control_effort": metrics.rms_control_effort(sig["u_p"]),
+        "gain_error_pct": 100 * gain_error, "timing_error_ms": 1000 * timing_error,
         "mean_reward": sig["reward"].mean(axis=-1),
         "control_dt_s": exo.dt, "duration_s": (k - 1) * record_dt, "settle_s": float(settle_s),
     }

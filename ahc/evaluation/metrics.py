@@ -77,6 +77,24 @@ def rms_control_effort(u):
     return rms(u)
 
 
+def gain_and_timing_error(heave, heave_rate, compensated):
+    """(gain error [-], timing error [s]) of the compensating motion m = heave - compensated against the heave:
+    the least-squares fit m ~ a z + b zdot over the samples, gain error a - 1 and timing error -b / a, since a motion
+    g z(t - tau) is g z - g tau zdot to first order in tau (exact to (omega tau)^2 / 2: 5e-5 at 10 ms and 1 rad/s).
+    A positive timing error is a motion that comes late; with a reference, pass compensated - reference.
+
+    heave, compensated: z_winch and z_w + z_winch [m]; heave_rate: zdot_winch [m/s], on the same samples."""
+    z, zdot, c = _array(heave), _array(heave_rate), _array(compensated)
+    m = z - c
+    zz, zr, rr = (z * z).sum(-1), (z * zdot).sum(-1), (zdot * zdot).sum(-1)
+    mz, mr = (m * z).sum(-1), (m * zdot).sum(-1)
+    det = zz * rr - zr * zr
+    if np.any(det <= 0):
+        raise ValueError("gain_and_timing_error: the heave and its rate are not independent (a still sea?)")
+    a, b = (mz * rr - mr * zr) / det, (mr * zz - mz * zr) / det
+    return _result(a - 1), _result(-b / a)
+
+
 def tracking_rms_error(actual, reference):
     """RMS(actual - reference), in their unit (e.g. m for a payload offset)."""
     return rms(_array(actual) - _array(reference))

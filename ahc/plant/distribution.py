@@ -119,6 +119,20 @@ class PlantDistribution:
                 ends.append((f"{key}_{side}", _plant_draw({key: v}, design, sensor, actuator, substep_s)))
         return ends
 
+    def context(self, draw: PlantDraw, substep_s: float) -> list[float]:
+        """An episode's drawn values, one per key of ``ranges`` in order, each mapped onto [-1, 1] over its range
+        as it is drawn (log-spaced for a log-uniform key; 0 for a range of one value; a design-model episode's
+        values can lie outside): what a privileged critic is told of the plant (``agent.critic_plant``)."""
+        out = []
+        for key, (lo, hi) in self.ranges.items():
+            v = getattr(draw.params, key) if key in PLANT_KEYS else {
+                "sensor_latency_s": draw.sensor.latency_s, "sensor_scale": draw.sensor.scale,
+                "actuator_latency_s": draw.drive_delay * substep_s}[key]
+            if key in PLANT_KEYS and lo > 0:
+                v, lo, hi = math.log(v), math.log(lo), math.log(hi)
+            out.append(0.0 if hi == lo else 2 * (v - lo) / (hi - lo) - 1)
+        return out
+
     @property
     def max_drive_delay_s(self) -> float | None:
         """The longest drive delay it can draw [s] (None: the actuator group's)."""
