@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import torch
+from tensordict import TensorDict
 from tensordict.nn import TensorDictModule
 
 from ahc.config import build_heave_model
@@ -168,3 +169,32 @@ def test_the_banks_batched_step_is_each_plants_own_stepper(per_substep, disturbe
 def test_bad_ranges_are_refused_by_key(node, message):
     with pytest.raises(ValueError, match=message):
         build_plant_distribution(node)
+
+
+def test_the_plant_context_puts_each_drawn_value_on_its_range_and_the_env_reports_it():
+    """PlantDistribution.context by hand (log-spaced payload and swash time constant, uniform drive latency):
+    a range's ends are -1 and +1, the design model's 1 t is 2 ln 4 / ln 40 - 1; the env's ``plant`` is each env's
+    own draw's, and a reset of some envs leaves what the env returned before untouched."""
+    dist = PlantDistribution("random", {"m": [250.0, 10000.0], "T_w": [0.5, 2.0], "actuator_latency_s": [0.0, 0.1]})
+    ends = dict(dist.range_ends(WinchParams(), SensorConfig(), ActuatorConfig(), DT / N))
+    m_design, t_w_design = 2 * math.log(4) / math.log(40) - 1, 0.0
+    assert dist.context(ends["m_lo"], DT / N) == pytest.approx([-1.0, t_w_design, -1.0], abs=1e-12)
+    assert dist.context(ends["m_hi"], DT / N) == pytest.approx([1.0, t_w_design, -1.0], abs=1e-12)
+    assert dist.context(ends["T_w_lo"], DT / N) == pytest.approx([m_design, -1.0, -1.0], abs=1e-12)
+    assert dist.context(ends["actuator_latency_s_hi"], DT / N) == pytest.approx([m_design, t_w_design, 1.0],
+                                                                                abs=1e-12)
+    z = torch.zeros(B, STEPS + 1, dtype=torch.float64)
+    env = HeaveCompensationEnv(RecordedHeave(z, z, DT), EnvConfig(episode_steps=STEPS), WinchParams(), batch_size=B,
+                               dtype=torch.float64, seed=0, plants=dist)
+    first = env.reset()
+    expected = [dist.context(d, DT / N) for d in env._bank.draws]
+    torch.testing.assert_close(first["plant"], torch.tensor(expected, dtype=torch.float64))
+    assert env.observation_spec["plant"].shape == (B, 3)
+    kept = first["plant"].clone()
+    env.reset(TensorDict({"_reset": torch.tensor([[True], [False], [True], [False]])}, [B]))
+    torch.testing.assert_close(first["plant"], kept)  # not written into
+    after = env.step(TensorDict({"action": torch.zeros(B, 1, dtype=torch.float64)}, [B]))["next", "plant"]
+    torch.testing.assert_close(after[[1, 3]], kept[[1, 3]])  # kept through a step
+    torch.testing.assert_close(after, torch.tensor([dist.context(d, DT / N) for d in env._bank.draws],
+                                                   dtype=torch.float64))
+    assert not torch.equal(after[[0, 2]], kept[[0, 2]])  # new draws

@@ -199,6 +199,8 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["imitation=mpc", "imitation.teacher.dt=0.05"], "imitation.teacher.dt = 0.05 but this run's env.dt = 0.1"),
     (["imitation=mpc", "imitation.iterations=0"], "imitation.iterations must be an integer >= 1"),
     (["imitation=mpc", "agent=sac"], "imitation fits a deterministic actor"),
+    (["agent.critic_plant=true"], "agent.critic_plant tells the critic each episode's drawn plant: it needs"),
+    (["agent=td3", "agent.critic_plant=true", "train_plant=robust"], "is for agent.kind ddpg (TorchRL's TD3 loss"),
 ])
 def test_training_refuses_what_it_cannot_train(tmp_path, overrides, message):
     proc = _train(tmp_path / "bad", *overrides)
@@ -463,6 +465,30 @@ def test_training_with_the_sensor_and_the_drive_late_is_evaluated_with_them(tmp_
     assert bad.returncode != 0 and "actuator.latency_s = 0.015 s is not a multiple" in bad.stderr
     mru = _train(tmp_path / "mru", "sensor=mru")
     assert mru.returncode != 0 and "the env's sensor is sensor=ideal" in mru.stderr
+
+
+def test_a_critic_told_the_plant_learns_from_each_transitions_own_plant(tmp_path):
+    """agent.critic_plant=true: the critic's state branch takes the observation and the drawn keys, its value
+    depends on the plant and it refuses to run without one, so ahc-train's updates ran on the replayed transitions'
+    plants; the actor and its export see only the observation."""
+    agent = make_agent(AgentConfig(critic_plant=True), 10.0, 2, plant_keys=3)
+    critic = agent.loss.value_network
+    assert critic.in_keys == ["observation", "action", "plant"] and critic.module.state[0].in_features == 4 + 3
+    n = 64
+    td = TensorDict({"observation": torch.randn(n, 4), "action": torch.randn(n, 1), "plant": torch.zeros(n, 3)}, [n])
+    q0 = critic(td.clone())["state_action_value"]
+    q1 = critic(td.clone().set("plant", torch.ones(n, 3)))["state_action_value"]
+    assert (q0 - q1).abs().max() > 1e-4
+    with pytest.raises(ValueError, match="the critic takes 3 plant values and was given none"):
+        critic.module(td["observation"], td["action"])
+    out = tmp_path / "cp"
+    proc = _train(out, "train_plant=robust", "agent.critic_plant=true", "train.total_frames=800",
+                  "train.eval_every=800")
+    assert proc.returncode == 0, proc.stderr
+    loss = Checkpoint.read_component(sorted((out / "checkpoints").glob("checkpoint-*"))[-1], "loss")
+    weight = next(v for k, v in loss.items() if "value_network" in k and k.endswith("state.0.weight"))
+    assert weight.shape[1] == 4 + 6  # the observation and train_plant=robust's six ranges
+    assert json.loads((out / "policy" / "policy.json").read_text())["onnx"]["n_obs"] == 4
 
 
 def test_robust_training_draws_each_episodes_plant_and_selects_on_the_worst(tmp_path):
