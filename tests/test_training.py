@@ -1,6 +1,5 @@
 """CI smoke training: DDPG and TD3 for a tiny budget, checkpoints, kill and resume, export, evaluation."""
 
-import copy
 import json
 import signal
 import subprocess
@@ -211,7 +210,7 @@ def test_a_killed_run_resumes_to_the_same_counters_histories_and_plants(tmp_path
     """Killed and resumed, a robust run ends at the full run's counters, on its validation plants and its final
     histories (the checkpoint's config comes back with sorted keys: in that order the sea states would seed other
     histories and the ranges draw other plants)."""
-    robust = ("train_plant=robust", "validation.plants=2", "agent.actor_ema=0.99")
+    robust = ("train_plant=robust", "validation.plants=2")
     full = _train(tmp_path / "full", *robust)
     assert full.returncode == 0, full.stderr
     proc = _train(tmp_path / "killed", *robust, wait=False)
@@ -231,9 +230,6 @@ def test_a_killed_run_resumes_to_the_same_counters_histories_and_plants(tmp_path
     counters = [next(line for line in out if line.startswith("frames")).split(";")[0] for out in lines]
     assert counters[0] == counters[1] == "frames 1600, updates 1600, episodes 4"
     pd.testing.assert_frame_equal(*(pd.read_csv(tmp_path / n / "validation_plants.csv") for n in ("full", "killed")))
-    averaged = [int(Checkpoint.read_component(sorted((tmp_path / n / "checkpoints").glob("checkpoint-*"))[-1],
-                                              "actor_average")["n_averaged"]) for n in ("full", "killed")]
-    assert averaged[0] == averaged[1] == 1600  # the moving average's count came back: one per actor step (update)
     final = [pd.read_csv(tmp_path / n / "metrics.csv").set_index("sea_state")["uncompensated_rms_m"]
              for n in ("full", "killed")]
     pd.testing.assert_series_equal(*final)
@@ -254,48 +250,6 @@ def test_exported_policy_gives_the_actors_actions(tmp_path):
     torch.testing.assert_close(exported(obs), expected, rtol=1e-5, atol=1e-5)
     with pytest.raises(FileNotFoundError, match="controller.path: no policy.pt2"):
         load_policy(tmp_path)
-
-
-@pytest.mark.parametrize("kind", ["ddpg", "td3"])
-def test_actor_ema_validates_the_moving_average_of_the_actors_weights(kind):
-    """agent.actor_ema=d: from the actor's first step (after actor_warmup) the snapshot is the average
-    a_1 = w_1, a_k = d a_(k-1) + (1 - d) w_k over the actor's weights after each of its steps, computed here."""
-    cfg = AgentConfig(kind=kind, features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), actor_bias=False,
-                      actor_ema=0.9, actor_warmup=2, actor_lr=1e-2)
-    torch.manual_seed(0)
-    agent = make_agent(cfg, 10.0, 2)
-    obs = 0.01 * torch.randn(64, 4)
-    start = agent.policy()(obs)
-    torch.testing.assert_close(start, agent.actor(TensorDict({"observation": obs}, [64]))["action"])
-
-    def batch():
-        n = 32
-        return TensorDict({"observation": 0.01 * torch.randn(n, 4), "action": torch.randn(n, 1),
-                           "next": {"observation": 0.01 * torch.randn(n, 4), "reward": torch.randn(n, 1),
-                                    "done": torch.zeros(n, 1, dtype=torch.bool),
-                                    "terminated": torch.zeros(n, 1, dtype=torch.bool)}}, [n])
-
-    average, steps = None, 0
-    for _ in range(10):
-        before = [p.detach().clone() for p in agent.actor.parameters()]
-        agent.update(batch())
-        now = [p.detach().clone() for p in agent.actor.parameters()]
-        if any(not torch.equal(a, b) for a, b in zip(before, now)):  # the actor stepped
-            steps += 1
-            average = now if average is None else [0.9 * a + 0.1 * w for a, w in zip(average, now)]
-    assert steps == (8 if kind == "ddpg" else 4)  # none in the warm-up; TD3 every policy_delay updates
-    expected_actor = copy.deepcopy(agent.actor)
-    with torch.no_grad():
-        for p, a in zip(expected_actor.parameters(), average):
-            p.copy_(a)
-    expected = expected_actor(TensorDict({"observation": obs}, [64]))["action"]
-    current = agent.actor(TensorDict({"observation": obs}, [64]))["action"]
-    torch.testing.assert_close(agent.policy()(obs), expected, rtol=1e-5, atol=1e-6)
-    assert (agent.policy()(obs) - current).abs().max() > 1e-4  # the average is not the actor itself
-    with pytest.raises(ValueError, match=r"agent.actor_ema must be null or a decay in \(0, 1\), got 1"):
-        AgentConfig(actor_ema=1)
-    with pytest.raises(ValueError, match="agent.actor_ema .* ddpg or td3, got 'sac'"):
-        AgentConfig(kind="sac", actor_ema=0.99)
 
 
 def test_init_policy_starts_the_actor_and_its_target_as_the_exported_policy():

@@ -38,9 +38,6 @@ class AgentConfig:
     residual ~ 0: the critic first learns the base law's value before the actor follows its gradient);
     init_policy: null, or a policy folder (``builtin:<name>`` or a path, as ``controller.path``) whose
     actor the training starts from (fine-tuning; its observation layout, step and bound must be this run's);
-    actor_ema: null, or the decay per actor update of an exponential moving average of the actor's weights
-    (Polyak averaging, `torch.optim.swa_utils`; 0.999: about the last 1,000 updates); the average, not the
-    actor itself, is validated, selected and exported (DDPG and TD3);
     critic_plant: the critic also takes each episode's drawn plant (the env's ``plant``: a privileged,
     asymmetric critic, Pinto et al., RSS 2018), the actor still only its observation (DDPG, whose loss passes
     the critic's own keys to its actor loss, as TorchRL 0.15's TD3 loss does not; ``train_plant.kind: random``)."""
@@ -71,7 +68,6 @@ class AgentConfig:
     base: str | None = None
     actor_warmup: int = 0
     init_policy: str | None = None
-    actor_ema: float | None = None
     critic_plant: bool = False
 
     def __post_init__(self) -> None:
@@ -86,12 +82,6 @@ class AgentConfig:
         if self.base is not None and self.kind == "sac":
             raise ValueError("agent.base (a residual on a classical law) needs a deterministic actor: "
                              f"agent.kind ddpg or td3, got {self.kind!r}")
-        v = self.actor_ema
-        if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0 < v < 1):
-            raise ValueError(f"agent.actor_ema must be null or a decay in (0, 1), got {v!r}")
-        if v is not None and self.kind == "sac":
-            raise ValueError("agent.actor_ema (an average of a deterministic actor's weights) needs agent.kind ddpg "
-                             f"or td3, got {self.kind!r}")
         v = self.actor_out_init
         if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"agent.actor_out_init must be null or a finite number > 0, got {v!r}")

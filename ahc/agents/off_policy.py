@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import torch
 from tensordict.nn import TensorDictSequential
-from torch.optim.swa_utils import AveragedModel, get_ema_multi_avg_fn
 from torchrl.data import Bounded
 from torchrl.modules import AdditiveGaussianModule, OrnsteinUhlenbeckProcessModule
 from torchrl.objectives import DDPGLoss, SACLoss, SoftUpdate, TD3Loss
@@ -20,8 +19,7 @@ from ahc.envs.observation import ObservationLayout
 @dataclass
 class Agent:
     """What a training loop needs: the actor (TensorDictModule), the exploration policy, the loss
-    (which holds the online and target networks), its target updater, the two optimisers and, with
-    ``agent.actor_ema``, the moving average of the actor's weights (``actor_average``)."""
+    (which holds the online and target networks), its target updater and the two optimisers."""
 
     config: AgentConfig
     actor: TensorDictSequential
@@ -32,7 +30,6 @@ class Agent:
     critic_optim: torch.optim.Optimizer
     u_max: float
     alpha_optim: torch.optim.Optimizer | None = None
-    actor_average: AveragedModel | None = None
 
     updates: int = 0
 
@@ -57,18 +54,14 @@ class Agent:
             self.alpha_optim.step()
         if actor_step:
             self.actor_optim.step()
-            if self.actor_average is not None:
-                self.actor_average.update_parameters(self.actor)
         if cadence:
             self.target_updater.step()
         self.updates += 1
         return {k: float(v.detach()) for k, v in losses.items() if k.startswith("loss")}
 
     def policy(self) -> DeterministicPolicy:
-        """A snapshot of the deterministic actor (its weights' moving average with ``agent.actor_ema``; until
-        the actor's first step, the actor as it starts) as a plain module obs (B, n_obs) -> u_p (B, 1)."""
-        actor = self.actor if self.actor_average is None else self.actor_average.module
-        return DeterministicPolicy.from_actor(actor, self.u_max)
+        """A snapshot of the deterministic actor as a plain module obs (B, n_obs) -> u_p (B, 1)."""
+        return DeterministicPolicy.from_actor(self.actor, self.u_max)
 
 
 def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "cpu",
@@ -113,11 +106,10 @@ def make_agent(cfg: AgentConfig, u_max: float, batch_envs: int, device: str = "c
         )
     loss.make_value_estimator(gamma=cfg.gamma)
     exploration = actor if cfg.kind == "sac" else TensorDictSequential(actor, noise)
-    average = None if cfg.actor_ema is None else AveragedModel(actor, multi_avg_fn=get_ema_multi_avg_fn(cfg.actor_ema))
     critic_params = loss.value_network_params if cfg.kind == "ddpg" else loss.qvalue_network_params
     return Agent(
         cfg, actor, exploration, loss, SoftUpdate(loss, tau=cfg.tau),
         torch.optim.Adam(list(loss.actor_network_params.flatten_keys().values()), lr=cfg.actor_lr, fused=True),
         torch.optim.Adam(list(critic_params.flatten_keys().values()), lr=cfg.critic_lr, fused=True),
-        float(u_max), alpha_optim, average,
+        float(u_max), alpha_optim,
     )

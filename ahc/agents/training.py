@@ -153,8 +153,6 @@ class Trainer:
         self.logger = make_logger(tracking, self.out, run_name or self.out.name, app="ahc-train")  # None: none
         optional = {"alpha_optim": agent.alpha_optim} if agent.alpha_optim is not None else {
             "exploration": agent.exploration[1]}  # the OU / Gaussian noise module
-        if agent.actor_average is not None:
-            optional["actor_average"] = agent.actor_average  # the weights' moving average and its count
         self.checkpoint = Checkpoint(
             loss=agent.loss, actor_optim=agent.actor_optim, critic_optim=agent.critic_optim,
             target_updater=agent.target_updater, replay_buffer=self.replay, run_state=self.state,

@@ -8,9 +8,7 @@
 # see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); base: null, or a classical
 # law (pd | feedforward | lqi | sliding_mode) whose command the actor corrects (a residual policy);
 # actor_warmup: gradient updates in which only the critic learns; init_policy: null or a policy folder
-# (builtin:<name> or a path) whose actor the training starts from (fine-tuning); actor_ema: null or the
-# decay per actor update of a moving average of the actor's weights, which is validated, selected and exported;
-# critic_plant: the critic also takes each episode's drawn plant (DDPG, train_plant random; the actor does not).
+# (builtin:<name> or a path) whose actor the training starts from (fine-tuning); critic_plant: the critic also takes each episode's drawn plant (DDPG, train_plant random; the actor does not).
 kind: ddpg
 critic: paper
 actor_lr: 1.0e-3
@@ -37,5 +35,4 @@ alpha_lr: 3.0e-4
 base: null
 actor_warmup: 0
 init_policy: null
-actor_ema: null
 critic_plant: false
