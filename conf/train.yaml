@@ -20,6 +20,7 @@ defaults:
   - train_seas: fixed   # all_seas: each training history draws its sea and heading (docs/training.md)
   - train_plant: fixed  # robust: each episode draws its payload, oil, swash and delays (docs/robustness.md)
   - imitation: none     # mpc: DAgger from the MPC before the RL updates (docs/training.md)
+  - polish: none        # gradient: the actor's compensation polished through the env before the RL updates
   - logger: csv         # the scalars' tracker: csv (<run>/logs) | tensorboard | mlflow | wandb | none
   - _self_
 

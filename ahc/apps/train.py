@@ -29,7 +29,8 @@ from torchrl.checkpoint import Checkpoint, resolve_checkpoint_path, resume_confi
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import BUILTIN
 from ahc.agents.imitation import ImitationConfig, imitate, mpc_teacher
-from ahc.agents.networks import DeterministicPolicy, make_actor
+from ahc.agents.networks import DeterministicPolicy, load_actor_weights, make_actor
+from ahc.agents.polish import PolishConfig, polish_actor
 from ahc.agents.pool import training_pool
 from ahc.agents.training import CONFIG_ORDER, TrainConfig, Trainer
 from ahc.config import (
@@ -37,6 +38,7 @@ from ahc.config import (
     build_mpc, build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
 from ahc.config_keys import in_order_of
+from ahc.envs import HeaveCompensationEnv
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
@@ -116,6 +118,32 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
     table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo, imitation.privileged_s), run,
                     imitation, env_cfg.u_max, settle_steps(settle_s, env_cfg.dt),
                     torch.Generator().manual_seed(seed + 5_000_011))
+    return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
+
+
+def polished_policy(polish: PolishConfig, agent_cfg: AgentConfig, env_cfg, winch, pool, layout, init, seed: int,
+                    refusals: dict, **env_kw) -> tuple[DeterministicPolicy, pd.DataFrame]:
+    """The actor (``init``, or as initialised) after ``polish`` (`ahc.agents.polish`) on the training pool, the
+    run's plants, sensor, drive and noise (``env_kw``), as the policy the RL updates start from, and the polish's
+    table. ``refusals``: setting name -> true where this run has it (the polish steps the env without transforms)."""
+    for key, present in refusals.items():
+        if present:
+            raise ValueError(f"polish={polish.kind} steps the env itself, without the transforms of an estimator, a "
+                             f"base law or a history: this run sets {key}")
+    if agent_cfg.kind == "sac":
+        raise ValueError("polish steps a deterministic actor: agent.kind ddpg or td3, got 'sac'")
+    actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
+                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
+                       skip=agent_cfg.actor_skip)
+    if init is not None:
+        load_actor_weights(actor, init)
+    episode = dataclasses.replace(env_cfg, episode_steps=round(polish.horizon_s / env_cfg.dt), kernel="torch")
+
+    def make_env(i: int) -> HeaveCompensationEnv:  # the torch kernel: gradients through the winch
+        return HeaveCompensationEnv(pool, episode, winch, batch_size=polish.envs,
+                                    seed=9_000_000 + 1_000_003 * seed + i, **env_kw)
+
+    table = polish_actor(actor, make_env, polish, env_cfg.dt)
     return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
 
 
@@ -209,6 +237,14 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         init, imitation_table = imitated_policy(imitation, agent_cfg, env_cfg, winch, pool, pool_rows, layout,
                                                 preview, spectra, settle_s, int(cfg.seed), refusals)
         atomic_write_csv(out / "imitation.csv", imitation_table)
+    polish = build(PolishConfig, cfg.get("polish") or {}, "polish")
+    if polish.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor
+        refusals = {f"estimator={estimator.kind}": estimator.kind != "none", "agent.base": base_law is not None,
+                    f"agent.history={agent_cfg.history}": agent_cfg.history > 1}
+        init, polish_table = polished_policy(polish, agent_cfg, env_cfg, winch, pool, layout, init, int(cfg.seed),
+                                             refusals, noise=noise, disturbance=dist, sensor=sensor, actuator=actuator,
+                                             plants=plants)
+        atomic_write_csv(out / "polish.csv", polish_table)
     agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init,
                        plant_keys=len(plants.ranges))
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
@@ -219,7 +255,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             "train_plant": {"kind": plants.kind, **{k: list(v) for k, v in plants.ranges.items()},
                             **({"design_share": plants.design_share} if plants.design_share else {})},
             "base": base_spec,
-            "init_policy": agent_cfg.init_policy, "imitation": dataclasses.asdict(imitation)}
+            "init_policy": agent_cfg.init_policy, "imitation": dataclasses.asdict(imitation),
+            "polish": dataclasses.asdict(polish)}
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     n_plants, ends = cfg.validation.get("plants", 0), cfg.validation.get("plant_ends", False)
@@ -250,7 +287,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         run_config=OmegaConf.to_container(cfg, resolve=False), preview=preview, settle_s=settle_s,
         tracking=tracking, run_name=run_name(out), estimator=online, sensor=sensor, actuator=actuator,
         plants=plants, validation_plants=validation_plants, base_law=base_law,
-        evaluate_start=base_law is not None or agent_cfg.init_policy is not None or imitation.kind != "none",
+        evaluate_start=base_law is not None or agent_cfg.init_policy is not None or imitation.kind != "none"
+        or polish.kind != "none",
     )
     failed = True
     try:

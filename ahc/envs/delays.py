@@ -70,7 +70,7 @@ class CommandBuffer:
 
     def __call__(self, u: torch.Tensor) -> torch.Tensor:
         """Send u (B,); the swash's commands over this step: (B,) if held, else (B, n_substeps)."""
-        self.sent = torch.cat([u.detach()[None], self.sent[:-1]])
+        self.sent = torch.cat([u[None], self.sent[:-1]])
         if self.held:
             return self.sent[self.back[0, 0]]
         return self.sent.gather(0, self.back).T

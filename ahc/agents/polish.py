@@ -1,0 +1,125 @@
+"""Polishing an actor by the gradient of its compensation through the batched env (the ``polish`` group).
+
+Each iteration runs ``envs`` episodes of ``horizon_s`` from rest, each on a window of the training pool and
+(robust training) its own drawn plant, with gradients kept through the winch, the drive's delay and the
+observations (back-propagation through time: the env's dynamics are torch operations), and takes one Adam step
+on the mean over the episodes of ln(e_rms^2 / z_rms^2) scored from ``settle_s``: the log of each episode's
+relative squared error, so that a calm sea's millimetres weigh as a rough one's decimetres and the design model
+as much as a heavy payload. An episode above ``max_error`` relative RMS error (an unstable loop, whose gradient
+grows exponentially through time) is left out of the step; a step whose gradient is not finite is skipped; the
+gradient norm is clipped at ``clip``. Every ``validate_every`` iterations the actor runs a fixed batch of
+``envs`` x 4 episodes (their own seeds) without gradients, and the actor of the best such validation is kept.
+A first-order policy gradient of a differentiable simulator (analytic policy gradients, as in Freeman et al.,
+"Brax", 2021); the actor sees only its observation."""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import pandas as pd
+import torch
+from tensordict.nn import TensorDictSequential
+
+from ahc.envs import HeaveCompensationEnv
+
+POLISH_KINDS = ("none", "gradient")
+#: Validation episodes, in batches of ``envs``, and the seed offset of their envs (training uses 0, 1, ...).
+VALIDATION_BATCHES, VALIDATION_SEED = 4, 1_000_000
+
+
+@dataclass(frozen=True)
+class PolishConfig:
+    """kind: none | gradient; iterations: Adam steps; lr: Adam's learning rate; envs: episodes per step;
+    horizon_s [s]: an episode's length; settle_s [s]: its start-up left out of the score; max_error [-]: the
+    relative RMS error above which an episode is left out of the step; clip: the gradient norm's bound;
+    validate_every: iterations between validations."""
+
+    kind: str = "none"
+    iterations: int = 600
+    lr: float = 1e-4
+    envs: int = 32
+    horizon_s: float = 30.0
+    settle_s: float = 10.0
+    max_error: float = 0.5
+    clip: float = 1.0
+    validate_every: int = 25
+
+    def __post_init__(self) -> None:
+        if self.kind not in POLISH_KINDS:
+            raise ValueError(f"polish.kind must be one of {list(POLISH_KINDS)}, got {self.kind!r}")
+        for key in ("iterations", "envs", "validate_every"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not (isinstance(v, int) and v >= 1):
+                raise ValueError(f"polish.{key} must be an integer >= 1, got {v!r}")
+        for key in ("lr", "horizon_s", "max_error", "clip"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"polish.{key} must be a finite number > 0, got {v!r}")
+        s = self.settle_s
+        if isinstance(s, bool) or not (isinstance(s, (int, float)) and math.isfinite(s) and 0 <= s < self.horizon_s):
+            raise ValueError(f"polish.settle_s must be a number in [0, polish.horizon_s = {self.horizon_s}) s, "
+                             f"got {s!r}")
+
+
+def episode_errors(actor: TensorDictSequential, env: HeaveCompensationEnv, steps: int, settle: int) -> torch.Tensor:
+    """(B,) each env's relative squared error e_rms^2 / z_rms^2 over steps [settle, steps) of one episode from
+    its reset, e = z_w + z_winch; differentiable in the actor's parameters when gradients are enabled."""
+    td = env.reset()
+    err, heave = [], []
+    for k in range(steps):
+        nxt = env.step(actor(td))["next"]
+        if k >= settle:
+            err.append(nxt["winch_state"][:, 3] + nxt["heave"][:, 0])
+            heave.append(nxt["heave"][:, 0])
+        td = nxt
+    return torch.stack(err).square().mean(0) / torch.stack(heave).square().mean(0)
+
+
+def polish_actor(actor: TensorDictSequential, make_env: Callable[[int], HeaveCompensationEnv], cfg: PolishConfig,
+                 dt: float) -> pd.DataFrame:
+    """Polish ``actor`` in place (it ends as its best validated iterate); make_env(seed): a fresh env of
+    ``cfg.envs`` episodes whose draws follow from ``seed``; dt [s]: the env's step. Returns one row per step
+    (stage ``step``: iteration, loss, kept episodes, median and worst compensation % of its episodes, gradient
+    norm) and per validation (stage ``validation``: validation_log_error, its median and worst compensation %,
+    and whether it is kept)."""
+    steps, settle = round(cfg.horizon_s / dt), round(cfg.settle_s / dt)
+    params = list(actor.parameters())
+    optim = torch.optim.Adam(params, lr=cfg.lr)
+    rows, best = [], (math.inf, copy.deepcopy(actor.state_dict()))
+
+    def validate(iteration: int) -> None:
+        nonlocal best
+        with torch.no_grad():
+            rel = torch.cat([episode_errors(actor, make_env(VALIDATION_SEED + i), steps, settle)
+                             for i in range(VALIDATION_BATCHES)])
+        score, comp = float(rel.log().mean()), 100 * (1 - rel.sqrt())
+        kept = score < best[0]
+        if kept:
+            best = (score, copy.deepcopy(actor.state_dict()))
+        rows.append({"stage": "validation", "iteration": iteration, "validation_log_error": score,
+                     "validation_median_pct": float(comp.median()), "validation_worst_pct": float(comp.min()),
+                     "kept": kept})
+
+    validate(0)
+    for it in range(1, cfg.iterations + 1):
+        rel = episode_errors(actor, make_env(it), steps, settle)
+        keep = rel.detach() < cfg.max_error ** 2
+        comp = 100 * (1 - rel.detach().sqrt())
+        row = {"stage": "step", "iteration": it, "kept_episodes": int(keep.sum()), "median_pct": float(comp.median()),
+               "worst_pct": float(comp.min())}
+        if keep.any():
+            loss = rel[keep].log().mean()
+            optim.zero_grad(set_to_none=True)
+            loss.backward()
+            norm = torch.nn.utils.clip_grad_norm_(params, cfg.clip)
+            if torch.isfinite(norm):
+                optim.step()
+            row.update(loss=float(loss.detach()), grad_norm=float(norm))
+        rows.append(row)
+        if it % cfg.validate_every == 0 or it == cfg.iterations:
+            validate(it)
+    actor.load_state_dict(best[1])
+    return pd.DataFrame(rows)

@@ -1,0 +1,2 @@
+# No polish: the RL updates start from the actor as initialised, loaded or imitated.
+kind: none

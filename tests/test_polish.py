@@ -1,0 +1,130 @@
+"""Polishing an actor through the env (`ahc.agents.polish`): the back-propagated gradient is the finite
+difference's, a polish lowers a detuned actor's error and keeps its best validated iterate, and bad settings are
+refused by key."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from ahc.agents import AgentConfig, load_policy, make_agent
+from ahc.agents.polish import PolishConfig, episode_errors, polish_actor
+from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.observation import ObservationLayout
+from ahc.plant.distribution import PlantDistribution
+from ahc.winch import WinchParams
+
+from conftest import run_app
+
+DT = 0.1
+CFG = AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), gamma=0.95, actor_bias=False, actor_skip=True)
+
+
+def _pool(records=4, seconds=400.0):
+    """Sums of three wave components (0.5-1.1 rad/s), one phase set per record [m, m/s]."""
+    t = torch.arange(round(seconds / DT) + 1, dtype=torch.float64) * DT
+    g = torch.Generator().manual_seed(0)
+    w, a = torch.tensor([0.5, 0.8, 1.1], dtype=torch.float64), torch.tensor([0.6, 0.4, 0.2], dtype=torch.float64)
+    phase = 2 * math.pi * torch.rand(records, 3, 1, generator=g, dtype=torch.float64)
+    arg = w[None, :, None] * t + phase
+    z = (a[None, :, None] * torch.cos(arg)).sum(1)
+    zdot = (-(a * w)[None, :, None] * torch.sin(arg)).sum(1)
+    return RecordedHeave(z, zdot, DT)
+
+
+def _env_factory(pool, steps, envs, plants=None, dtype=torch.float64):
+    cfg = EnvConfig(episode_steps=steps, initial_state="zero", observe_drive=True, observe_pressure=True,
+                    kernel="torch")
+    return lambda seed: HeaveCompensationEnv(pool, cfg, WinchParams(), batch_size=envs, dtype=dtype, seed=seed,
+                                             plants=plants)
+
+
+def test_the_back_propagated_gradient_is_the_finite_differences():
+    """d(mean episode error)/d(weight) through 60 steps of two drawn plants with drive delays (the command queue
+    on the graph) equals the central difference, for three weights of the MLP and the linear path."""
+    policy, _ = load_policy("builtin:ddpg_robust")
+    agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
+    actor = agent.actor.double()
+    plants = PlantDistribution("random", {"m": [500.0, 5000.0], "actuator_latency_s": [0.02, 0.08]})
+    make_env = _env_factory(_pool(), 60, 2, plants)
+    params = dict(actor.named_parameters())
+    loss = episode_errors(actor, make_env(3), 60, 10).mean()
+    loss.backward()
+    first, skip = next(n for n in params if n.endswith("mlp.0.weight")), next(n for n in params if "linear" in n)
+    for name, index in ((first, (3, 2)), (skip, (0, 1)), (first, (10, 5))):
+        p, h = params[name], 1e-8  # the saturations make the error kinked: a small step stays on one side
+        with torch.no_grad():
+            p[index] += h
+            up = episode_errors(actor, make_env(3), 60, 10).mean()
+            p[index] -= 2 * h
+            down = episode_errors(actor, make_env(3), 60, 10).mean()
+            p[index] += h
+        numeric = float((up - down) / (2 * h))
+        assert abs(numeric) > 1e-7  # the weight matters
+        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+
+
+def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation():
+    """The shipped robust actor with its output halved (it compensates about half the heave) on the design model:
+    20 steps of the polish bring its validation error down by more than half, and the actor it ends with is the
+    best validated one's (its errors re-run equal the table's kept row)."""
+    policy, _ = load_policy("builtin:ddpg_robust")
+    agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
+    actor = agent.actor
+    with torch.no_grad():
+        for name, p in actor.named_parameters():
+            if p.shape[0] == 1:  # the MLP's output layer and the linear path
+                p.mul_(0.5)
+    make_env = _env_factory(_pool(), 200, 4, dtype=torch.float32)
+    cfg = PolishConfig(kind="gradient", iterations=20, lr=1e-3, envs=4, horizon_s=20.0, settle_s=5.0,
+                       validate_every=5)
+    table = polish_actor(actor, make_env, cfg, DT)
+    val = table[table["stage"] == "validation"].set_index("iteration")
+    assert list(val.index) == [0, 5, 10, 15, 20]
+    assert val["validation_log_error"].iloc[-1] < val["validation_log_error"].iloc[0] - math.log(4)  # RMS error / 2
+    best = val["validation_log_error"].idxmin()
+    assert val[val["kept"]].index[-1] == best  # each new best is kept; the last kept is the best
+    with torch.no_grad():
+        rel = torch.cat([episode_errors(actor, make_env(1_000_000 + i), 200, 50) for i in range(4)])
+    assert float(rel.log().mean()) == pytest.approx(val.loc[best, "validation_log_error"], rel=1e-5)
+    steps = table[table["stage"] == "step"]
+    assert len(steps) == 20 and (steps["kept_episodes"] == 4).all()
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("kind", "adam", r"polish.kind must be one of \['none', 'gradient'\], got 'adam'"),
+    ("iterations", 0, "polish.iterations must be an integer >= 1"),
+    ("lr", -1e-4, "polish.lr must be a finite number > 0"),
+    ("max_error", float("nan"), "polish.max_error must be a finite number > 0"),
+    ("settle_s", 30.0, r"polish.settle_s must be a number in \[0, polish.horizon_s = 30.0\) s"),
+])
+def test_bad_polish_settings_are_refused_by_key(key, value, message):
+    with pytest.raises(ValueError, match=message):
+        PolishConfig(**{"kind": "gradient", key: value})
+
+
+TINY = ["train.total_frames=800", "train.envs=2", "train.frames_per_batch=200", "train.init_random_frames=200",
+        "train.eval_every=800", "train.checkpoint_every=400", "validation.duration=60", "final.duration=100",
+        "progress=false", "threads=1", "env.episode_steps=300"]
+POLISH = ["polish=gradient", "polish.iterations=2", "polish.envs=2", "polish.horizon_s=6", "polish.settle_s=1",
+          "polish.validate_every=1"]
+
+
+def test_ahc_train_polishes_before_the_updates_and_validates_the_polished_actor(tmp_path):
+    out = tmp_path / "run"
+    proc = run_app("train", f"hydra.run.dir={out}", *TINY, *POLISH, "train_plant=robust", "agent=ddpg_error",
+                   "agent.init_policy=builtin:ddpg", "agent.actor_warmup=100000")
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_csv(out / "polish.csv")
+    assert list(table["stage"]) == ["validation", "step", "validation", "step", "validation"]
+    validation = pd.read_csv(out / "validation.csv")
+    assert sorted(set(validation["frames"])) == [0, 800]  # the polished actor first, then after 800 frames
+    first = validation[validation["frames"] == 0]["compensation_pct"].to_numpy()
+    last = validation[validation["frames"] == 800]["compensation_pct"].to_numpy()
+    np.testing.assert_allclose(first, last)  # the actor did not move in the critic's warm-up: the polished one
+    import json
+    assert json.loads((out / "policy" / "policy.json").read_text())["polish"]["iterations"] == 2
+    bad = run_app("train", f"hydra.run.dir={tmp_path / 'bad'}", *TINY, *POLISH, "agent.history=2")
+    assert bad.returncode != 0 and "this run sets agent.history=2" in bad.stderr
