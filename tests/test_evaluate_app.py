@@ -154,9 +154,9 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
 
 
 def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_ddpg_does_not(tmp_path):
-    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 95.6 %, with 100 ms of drive
-    # latency 94.8 %, on the design model 98.6 % against ddpg's 99.7 %; on this 400 s moderate history 95.5 / 94.7 /
-    # 98.6 % and ddpg 70.9 / 58.4 / 99.7 %
+    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 97.9 %, with 100 ms of drive
+    # latency 93.9 %, on the design model 99.2 % against ddpg's 99.7 %; on this 400 s moderate history 97.9 / 94.0 /
+    # 99.2 % and ddpg 70.9 / 58.4 / 99.7 %
     pct = {}
     for controller in ("ddpg", "ddpg_robust"):
         for case, override in (("nominal", "plant=nominal"), ("5t", "plant=payload_5t"),
@@ -167,7 +167,7 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
             pct[controller, case] = pd.read_csv(out / "metrics.csv")["compensation_pct"].iloc[0]
     for case in ("5t", "drive_100ms"):
         assert pct["ddpg_robust", case] > 93 and pct["ddpg", case] < pct["ddpg_robust", case] - 20
-    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 1.5
+    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 1.0
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):

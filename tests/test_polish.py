@@ -62,7 +62,7 @@ def test_the_back_propagated_gradient_is_the_finite_differences():
             down = episode_errors(actor, make_env(3), 60, 10).mean()
             p[index] += h
         numeric = float((up - down) / (2 * h))
-        assert abs(numeric) > 1e-7  # the weight matters
+        assert abs(numeric) > 1e-9  # the weight matters (the difference's rounding: ~1e-11)
         assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
 
 

@@ -87,8 +87,8 @@ agent:
   alpha_init: 1.0
   alpha_lr: 0.0003
   base: null
-  actor_warmup: 0
-  init_policy: null
+  actor_warmup: 4000
+  init_policy: /work/main/runs/robust/s20/drive_pressure_skip/policy
 noise:
   kind: none
 sensor:
@@ -110,9 +110,16 @@ train_seas:
   kind: fixed
 train_plant:
   kind: random
+  design_share: 0.0
   m:
   - 250.0
   - 10000.0
+  T_w:
+  - 0.5
+  - 2.0
+  actuator_latency_s:
+  - 0.0
+  - 0.1
 imitation:
   kind: none
 logger:
@@ -129,7 +136,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 120000
+  total_frames: 80000
   frames_per_batch: 800
   init_random_frames: 800
   utd_ratio: 1.0
@@ -138,15 +145,16 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 2500
+  eval_every: 3200
   checkpoint_every: 20000
-  select_on: moderate
+  select_on: all
 validation:
   duration: 1000.0
   seeds:
   - 1000
   headings: null
   plants: 6
+  plant_ends: true
 final:
   duration: 10000.0
   seeds:
