@@ -99,6 +99,7 @@ def test_a_settle_time_leaves_the_start_up_out_of_every_metric():
     by_hand = 100 * (1 - np.sqrt(np.mean(comp**2)) / np.sqrt(np.mean(z**2)))
     assert whole["compensation_pct"] == pytest.approx(by_hand, rel=1e-12) and by_hand < 80
     assert settled["settle_s"] == 5.0 and settled["duration_s"] == whole["duration_s"] == 100.0
+    assert np.isnan(settled["timing_error_ms"])  # no heave rate given: the timing is not defined
     psd = psd_table(exo, sig, "hand", Scenario(), settle_s=5.0)
     np.testing.assert_array_equal(psd["psd_compensated"], metrics.psd(comp[:, 50:], 0.1)[1][0])
     for bad, message in ((-1.0, "settle_s must be a finite number >= 0 s"), (float("nan"), "settle_s must be"),

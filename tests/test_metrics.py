@@ -77,8 +77,8 @@ def test_gain_and_timing_error_of_a_delayed_scaled_motion(sea_state):
         w2 = (zdot**2).mean(-1) / (z**2).mean(-1)
         assert gain == pytest.approx(g * (1 - tau**2 * w2 / 2) - 1, abs=2e-4)
         assert timing == pytest.approx([tau] * 2, abs=1e-4 + 0.01 * abs(tau))
-    with pytest.raises(ValueError, match="not independent"):
-        gain_and_timing_error(np.zeros(5), np.zeros(5), np.zeros(5))
+    still = gain_and_timing_error(np.sin(np.arange(50.0)), np.zeros(50), np.zeros(50))  # no rate: undefined
+    assert all(math.isnan(v) for v in still)
 
 
 def test_psd_parseval_on_a_pm_record(pm_record):

@@ -81,7 +81,8 @@ def gain_and_timing_error(heave, heave_rate, compensated):
     """(gain error [-], timing error [s]) of the compensating motion m = heave - compensated against the heave:
     the least-squares fit m ~ a z + b zdot over the samples, gain error a - 1 and timing error -b / a, since a motion
     g z(t - tau) is g z - g tau zdot to first order in tau (exact to (omega tau)^2 / 2: 5e-5 at 10 ms and 1 rad/s).
-    A positive timing error is a motion that comes late; with a reference, pass compensated - reference.
+    A positive timing error is a motion that comes late; with a reference, pass compensated - reference. NaN for
+    a history whose heave and rate are not independent (a still sea, or a rate not given).
 
     heave, compensated: z_winch and z_w + z_winch [m]; heave_rate: zdot_winch [m/s], on the same samples."""
     z, zdot, c = _array(heave), _array(heave_rate), _array(compensated)
@@ -89,8 +90,8 @@ def gain_and_timing_error(heave, heave_rate, compensated):
     zz, zr, rr = (z * z).sum(-1), (z * zdot).sum(-1), (zdot * zdot).sum(-1)
     mz, mr = (m * z).sum(-1), (m * zdot).sum(-1)
     det = zz * rr - zr * zr
-    if np.any(det <= 0):
-        raise ValueError("gain_and_timing_error: the heave and its rate are not independent (a still sea?)")
+    ok = det > 1e-12 * np.maximum(zz * rr, np.finfo(float).tiny)
+    det = np.where(ok, det, np.nan)
     a, b = (mz * rr - mr * zr) / det, (mr * zz - mz * zr) / det
     return _result(a - 1), _result(-b / a)
 
