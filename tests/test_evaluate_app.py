@@ -171,9 +171,9 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
-    # docs/training.md ("A linear path beside the MLP"): on these 400 s beam seas (seed 0) td3_preview gives
-    # 98.24 / 88.91 / 70.97 / 62.06 % behind its predictor (startup_order 6), 94.87 / 85.79 / 65.84 / 56.05 % behind
-    # the one it was trained with (holding for the first 68.8 s), the PD 87.60 / 79.84 / 58.71 / 49.54 %
+    # docs/training.md ("Polishing td3_preview"): on these 400 s beam seas (seed 0) td3_preview gives 98.40 / 89.27 /
+    # 71.32 / 62.52 % behind its predictor (startup_order 6, the one it was polished behind: policy.json's), 95.24 /
+    # 86.27 / 66.34 / 56.46 % behind the one that holds for the first 68.8 s, the PD 87.60 / 79.84 / 58.71 / 49.54 %
     runs = {"pd": ["controller=pd"], "td3_preview": ["controller=td3_preview"],
             "hold": ["controller=td3_preview", "controller.predictor.startup_order=0"],
             "trained": ["controller=policy", "controller.path=builtin:td3_preview", "controller.name=td3_preview"]}
@@ -184,7 +184,7 @@ def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor
         pct[name] = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
     for sea in ("moderate", "rough"):
         assert pct["td3_preview"][sea] > pct["pd"][sea] + 7
-    pd.testing.assert_series_equal(pct["hold"], pct["trained"])  # startup_order 0: policy.json's predictor
+    pd.testing.assert_series_equal(pct["td3_preview"], pct["trained"])  # startup_order 6: policy.json's predictor
     assert (pct["td3_preview"] > pct["hold"] + 2).all()  # the first minute is a sixth of these histories
 
 

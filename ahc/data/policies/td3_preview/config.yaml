@@ -55,10 +55,11 @@ env:
   reward: paper
   reward_scale: 0.05
   observe_drive: true
+  observe_pressure: false
 agent:
   kind: td3
   critic: paper
-  actor_lr: 1.0e-05
+  actor_lr: 0.001
   critic_lr: 0.002
   tau: 0.005
   gamma: 0.95
@@ -66,7 +67,7 @@ agent:
   buffer_size: 50000
   ou_theta: 0.15
   ou_sigma: 0.0005
-  expl_sigma: 0.02
+  expl_sigma: 0.01
   features: error
   obs_scale:
   - 1
@@ -80,14 +81,15 @@ agent:
   - 512
   actor_skip: true
   history: 1
-  policy_noise: 0.02
-  noise_clip: 0.05
+  policy_noise: 0.2
+  noise_clip: 0.5
   policy_delay: 2
   alpha_init: 1.0
   alpha_lr: 0.0003
   base: null
-  actor_warmup: 5000
-  init_policy: null
+  actor_warmup: 10000
+  init_policy: builtin:td3_preview
+  critic_plant: false
 noise:
   kind: none
 sensor:
@@ -110,7 +112,7 @@ preview:
     fit_window: 1200.0
     refit_every: 60.0
     ridge: 1.0e-08
-    startup_order: 0
+    startup_order: 6
     startup_refit_every: 5.0
 train_seas:
   kind: random
@@ -130,33 +132,21 @@ train_seas:
   - 90.0
   - 180.0
   slew_deg: null
+  sampling: random
 train_plant:
   kind: fixed
 imitation:
-  teacher:
-    kind: mpc
-    horizon: 50
-    dt: 0.1
-    u_max: 10.0
-    r_u: 1.0e-06
-    preview: predicted
-    predictor:
-      order: 128
-      fit_window: 1200.0
-      refit_every: 60.0
-      ridge: 1.0e-08
-      startup_order: 0
-      startup_refit_every: 5.0
-    eps: 1.0e-05
-    max_iter: 4000
-    latency_compensation: none
-  kind: dagger
-  iterations: 1
-  records: 16
-  duration: 1000.0
-  epochs: 30
-  lr: 0.001
-  batch_size: 256
+  kind: none
+polish:
+  kind: gradient
+  iterations: 400
+  lr: 0.0001
+  envs: 32
+  horizon_s: 30.0
+  settle_s: 10.0
+  max_error: 0.5
+  clip: 1.0
+  validate_every: 25
 logger:
   kind: csv
   exp_name: logs
@@ -171,7 +161,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 2400
+  total_frames: 800
   frames_per_batch: 800
   init_random_frames: 0
   utd_ratio: 1.0
@@ -180,7 +170,7 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 2400
+  eval_every: 800
   checkpoint_every: 20000
   select_on: all
 validation:
@@ -191,6 +181,7 @@ validation:
   - 135
   - 90
   plants: 0
+  plant_ends: false
 final:
   duration: 10000.0
   seeds:
