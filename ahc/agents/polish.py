@@ -23,6 +23,7 @@ import pandas as pd
 import torch
 from tensordict.nn import TensorDictSequential
 
+from ahc.config_keys import is_number
 from ahc.envs import HeaveCompensationEnv
 
 POLISH_KINDS = ("none", "gradient")
@@ -52,14 +53,14 @@ class PolishConfig:
             raise ValueError(f"polish.kind must be one of {list(POLISH_KINDS)}, got {self.kind!r}")
         for key in ("iterations", "envs", "validate_every"):
             v = getattr(self, key)
-            if isinstance(v, bool) or not (isinstance(v, int) and v >= 1):
+            if not (is_number(v) and isinstance(v, int) and v >= 1):
                 raise ValueError(f"polish.{key} must be an integer >= 1, got {v!r}")
         for key in ("lr", "horizon_s", "max_error", "clip"):
             v = getattr(self, key)
-            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            if not (is_number(v) and math.isfinite(v) and v > 0):
                 raise ValueError(f"polish.{key} must be a finite number > 0, got {v!r}")
         s = self.settle_s
-        if isinstance(s, bool) or not (isinstance(s, (int, float)) and math.isfinite(s) and 0 <= s < self.horizon_s):
+        if not (is_number(s) and math.isfinite(s) and 0 <= s < self.horizon_s):
             raise ValueError(f"polish.settle_s must be a number in [0, polish.horizon_s = {self.horizon_s}) s, "
                              f"got {s!r}")
 

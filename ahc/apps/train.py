@@ -83,6 +83,14 @@ def build_imitation(node) -> ImitationConfig:
     return build(ImitationConfig, values, "imitation")
 
 
+def agent_actor(agent_cfg: AgentConfig, u_max: float, layout: ObservationLayout):
+    """A fresh deterministic actor of ``agent_cfg`` for ``layout`` (what imitation and the polish fit before the
+    RL updates start from it)."""
+    return make_actor(u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
+                      features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
+                      skip=agent_cfg.actor_skip)
+
+
 def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg, winch, pool, pool_rows, layout,
                     preview, spectra, settle_s: float, seed: int,
                     refusals: dict) -> tuple[DeterministicPolicy, pd.DataFrame]:
@@ -112,9 +120,7 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
                          drive=env_cfg.observe_drive, history=agent_cfg.history, teacher=teacher, follow=follow,
                          pressure=env_cfg.observe_pressure)
 
-    actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
-                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
-                       skip=agent_cfg.actor_skip)
+    actor = agent_actor(agent_cfg, env_cfg.u_max, layout)
     table = imitate(actor, exo, lambda exo: mpc_teacher(build_mpc(teacher, winch), exo, imitation.privileged_s), run,
                     imitation, env_cfg.u_max, settle_steps(settle_s, env_cfg.dt),
                     torch.Generator().manual_seed(seed + 5_000_011))
@@ -132,9 +138,7 @@ def polished_policy(polish: PolishConfig, agent_cfg: AgentConfig, env_cfg, winch
                              f"base law or a history: this run sets {key}")
     if agent_cfg.kind == "sac":
         raise ValueError("polish steps a deterministic actor: agent.kind ddpg or td3, got 'sac'")
-    actor = make_actor(env_cfg.u_max, agent_cfg.obs_scale, hidden=agent_cfg.actor_hidden, layout=layout,
-                       features=agent_cfg.features, bias=agent_cfg.actor_bias, out_init=agent_cfg.actor_out_init,
-                       skip=agent_cfg.actor_skip)
+    actor = agent_actor(agent_cfg, env_cfg.u_max, layout)
     if init is not None:
         load_actor_weights(actor, init)
     episode = dataclasses.replace(env_cfg, episode_steps=round(polish.horizon_s / env_cfg.dt), kernel="torch")
