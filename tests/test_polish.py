@@ -2,6 +2,7 @@
 difference's, a polish lowers a detuned actor's error and keeps its best validated iterate, and bad settings are
 refused by key."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -66,10 +67,84 @@ def test_the_back_propagated_gradient_is_the_finite_differences():
         assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
 
 
-def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation():
+def test_the_gradient_through_the_stacked_frames_is_the_finite_differences():
+    """With 4 frames (TorchRL's CatFrames on the graph), d(mean episode error)/d(weight) of the oldest frame's
+    inputs, which reach the command only through the stack, equals the central difference; the actor starts as the
+    one-frame robust policy (its older frames at zero weight, `with_older_inputs`)."""
+    from torchrl.envs import TransformedEnv
+
+    from ahc.agents.networks import with_older_inputs
+    from ahc.envs.observation import history_transform
+
+    layout = ObservationLayout(drive=True, pressure=True, history=4)
+    policy, meta = load_policy("builtin:ddpg_robust")
+    start = with_older_inputs(policy, 3 * layout.frame, meta["u_max"])
+    cfg = dataclasses.replace(CFG, history=4)
+    actor = make_agent(cfg, 10.0, 2, layout=layout, init_policy=start).actor.double()
+    make = _env_factory(_pool(), 60, 2)
+    make_env = lambda: TransformedEnv(make(3), history_transform(4))  # noqa: E731
+    episode_errors(actor, make_env(), 60, 10).mean().backward()
+    name = next(n for n in dict(actor.named_parameters()) if n.endswith("mlp.0.weight"))
+    p = dict(actor.named_parameters())[name]
+    for index in ((3, 0), (7, 2), (12, layout.width - 1)):  # the oldest frame's e and z_winch; the newest's last
+        h = 1e-8
+        with torch.no_grad():
+            p[index] += h
+            up = episode_errors(actor, make_env(), 60, 10).mean()
+            p[index] -= 2 * h
+            down = episode_errors(actor, make_env(), 60, 10).mean()
+            p[index] += h
+        numeric = float((up - down) / (2 * h))
+        assert abs(numeric) > 1e-9
+        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+
+
+def test_the_gradient_through_a_base_law_is_the_finite_differences():
+    """A residual actor on the LQI (agent.base: the law's state and command on the graph, `BaseLawObservation`):
+    d(mean episode error)/d(weight) equals the central difference, for weights on the law's command channel and on
+    the measurements. The residual's clip is straight-through by design (its gradient is the residual's), so the
+    episode is one whose command stays inside the bound."""
+    from torchrl.envs import Compose, TransformedEnv
+
+    from ahc.agents.training import observation_transforms
+    from ahc.config import base_law_spec, build_controller
+
+    layout = ObservationLayout(drive=True, pressure=True, base=True)
+    law = build_controller(base_law_spec("lqi", DT, 10.0), WinchParams())
+    torch.manual_seed(0)
+    actor = make_agent(dataclasses.replace(CFG, actor_out_init=0.1), 10.0, 2, layout=layout).actor.double()
+    make = _env_factory(_pool(), 60, 2)
+    make_env = lambda: TransformedEnv(make(3), Compose(*observation_transforms(EnvConfig(), 1, law)))  # noqa: E731
+    env, peak = make_env(), 0.0
+    with torch.no_grad():
+        td = env.reset()
+        for _ in range(60):
+            td = actor(td)
+            peak = max(peak, float(td["action"].abs().max()))  # the applied command [same unit as u_max]
+            td = env.step(td)["next"]
+    assert 0.5 < peak < 9.0
+    episode_errors(actor, make_env(), 60, 10).mean().backward()
+    name = next(n for n in dict(actor.named_parameters()) if n.endswith("mlp.0.weight"))
+    p = dict(actor.named_parameters())[name]
+    for index in ((3, layout.frame - 1), (7, layout.frame - 1), (12, 0)):  # u_base / u_max twice; e
+        h = 1e-7
+        with torch.no_grad():
+            p[index] += h
+            up = episode_errors(actor, make_env(), 60, 10).mean()
+            p[index] -= 2 * h
+            down = episode_errors(actor, make_env(), 60, 10).mean()
+            p[index] += h
+        numeric = float((up - down) / (2 * h))
+        assert abs(numeric) > 1e-9
+        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+
+
+@pytest.mark.parametrize("loss", ["log", "compensation"])
+def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(loss):
     """The shipped robust actor with its output halved (it compensates about half the heave) on the design model:
-    20 steps of the polish bring its validation error down by more than half, and the actor it ends with is the
-    best validated one's (its errors re-run equal the table's kept row)."""
+    20 steps of the polish (either loss) bring its validation RMS error down by more than half, and the actor it
+    ends with is the best validated one's by that loss (its errors re-run give the table's kept row: the mean log
+    relative squared error, or the mean relative RMS error)."""
     policy, _ = load_policy("builtin:ddpg_robust")
     agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
     actor = agent.actor
@@ -78,23 +153,26 @@ def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation()
             if p.shape[0] == 1:  # the MLP's output layer and the linear path
                 p.mul_(0.5)
     make_env = _env_factory(_pool(), 200, 4, dtype=torch.float32)
-    cfg = PolishConfig(kind="gradient", iterations=20, lr=1e-3, envs=4, horizon_s=20.0, settle_s=5.0,
+    cfg = PolishConfig(kind="gradient", loss=loss, iterations=20, lr=1e-3, envs=4, horizon_s=20.0, settle_s=5.0,
                        validate_every=5)
     table = polish_actor(actor, make_env, cfg, DT)
     val = table[table["stage"] == "validation"].set_index("iteration")
     assert list(val.index) == [0, 5, 10, 15, 20]
     assert val["validation_log_error"].iloc[-1] < val["validation_log_error"].iloc[0] - math.log(4)  # RMS error / 2
-    best = val["validation_log_error"].idxmin()
+    best = val["validation_loss"].idxmin()
     assert val[val["kept"]].index[-1] == best  # each new best is kept; the last kept is the best
     with torch.no_grad():
         rel = torch.cat([episode_errors(actor, make_env(1_000_000 + i), 200, 50) for i in range(4)])
-    assert float(rel.log().mean()) == pytest.approx(val.loc[best, "validation_log_error"], rel=1e-5)
+    score = rel.log().mean() if loss == "log" else rel.sqrt().mean()
+    assert float(score) == pytest.approx(val.loc[best, "validation_loss"], rel=1e-5)
+    assert float(100 * (1 - rel.sqrt()).mean()) == pytest.approx(val.loc[best, "validation_mean_pct"], rel=1e-5)
     steps = table[table["stage"] == "step"]
     assert len(steps) == 20 and (steps["kept_episodes"] == 4).all()
 
 
 @pytest.mark.parametrize("key, value, message", [
     ("kind", "adam", r"polish.kind must be one of \['none', 'gradient'\], got 'adam'"),
+    ("loss", "mse", r"polish.loss must be one of \['log', 'compensation'\], got 'mse'"),
     ("iterations", 0, "polish.iterations must be an integer >= 1"),
     ("lr", -1e-4, "polish.lr must be a finite number > 0"),
     ("max_error", float("nan"), "polish.max_error must be a finite number > 0"),
@@ -126,5 +204,11 @@ def test_ahc_train_polishes_before_the_updates_and_validates_the_polished_actor(
     np.testing.assert_allclose(first, last)  # the actor did not move in the critic's warm-up: the polished one
     import json
     assert json.loads((out / "policy" / "policy.json").read_text())["polish"]["iterations"] == 2
-    bad = run_app("train", f"hydra.run.dir={tmp_path / 'bad'}", *TINY, *POLISH, "agent.history=2")
-    assert bad.returncode != 0 and "this run sets agent.history=2" in bad.stderr
+    framed = tmp_path / "framed"  # 2 frames started from the one-frame policy: its first validation is the same
+    proc = run_app("train", f"hydra.run.dir={framed}", *TINY, *POLISH, "train_plant=robust", "agent=ddpg_error",
+                   "agent.init_policy=builtin:ddpg", "agent.actor_warmup=100000", "agent.history=2")
+    assert proc.returncode == 0, proc.stderr
+    start = [pd.read_csv(run / "polish.csv").iloc[0]["validation_loss"] for run in (out, framed)]
+    assert start[1] == pytest.approx(start[0], rel=1e-6)
+    bad = run_app("train", f"hydra.run.dir={tmp_path / 'bad'}", *TINY, *POLISH, "noise=high", "estimator=kalman")
+    assert bad.returncode != 0 and "this run sets estimator=kalman" in bad.stderr

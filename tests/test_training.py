@@ -274,6 +274,31 @@ def test_init_policy_starts_the_actor_and_its_target_as_the_exported_policy():
         make_agent(cfg, 10.0, 2, init_policy=biased)
 
 
+def test_a_one_frame_policy_starts_an_actor_of_more_frames_as_itself():
+    """with_older_inputs: the shipped robust policy (one frame of 7 channels, with its linear path) widened to 4
+    frames gives its own command whatever the 3 older frames hold, in the widened snapshot and in a 4-frame actor
+    started from it; the older frames' weights are zero (they are what the widened actor then learns)."""
+    from ahc.agents.networks import with_older_inputs
+
+    policy, meta = load_policy("builtin:ddpg_robust")
+    layout = ObservationLayout(drive=True, pressure=True, history=4)
+    widened = with_older_inputs(policy, 3 * layout.frame, meta["u_max"])
+    g = torch.Generator().manual_seed(3)
+    newest = torch.randn(128, layout.frame, generator=g) * 0.3
+    older = torch.randn(128, 3 * layout.frame, generator=g) * 3.0
+    obs = torch.cat([older, newest], 1)
+    cfg = AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), actor_bias=False, actor_skip=True,
+                      history=4)
+    agent = make_agent(cfg, 10.0, 2, layout=layout, init_policy=widened)
+    with torch.no_grad():
+        expected = policy(newest)
+        actor = agent.actor(TensorDict({"observation": obs}, [128]))["action"]
+    assert expected.abs().max() > 1.0
+    torch.testing.assert_close(widened(obs), expected, rtol=0, atol=1e-6)
+    torch.testing.assert_close(actor, expected, rtol=1e-4, atol=1e-5)
+    assert float(widened.w0[: 3 * layout.frame].abs().max()) == 0.0 and widened.w0.shape[0] == layout.width
+
+
 @pytest.mark.parametrize("kind", ["ddpg", "sac"])
 def test_a_bias_free_actor_is_positively_homogeneous(kind):
     """agent.actor_bias=false: before the tanh, u(s obs) = s u(obs) for s > 0, in the TorchRL actor

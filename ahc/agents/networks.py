@@ -229,6 +229,18 @@ class DeterministicPolicy(nn.Module):
         return u
 
 
+def with_older_inputs(policy: nn.Module, n: int, u_max: float, residual: bool = False) -> DeterministicPolicy:
+    """``policy`` (an exported `DeterministicPolicy`: its buffers w0, b0, ..., skip) as the same function of an
+    observation ``n`` inputs wider at its start (older history frames, which `CatFrames` puts first), those inputs
+    at zero weight: how a policy of fewer frames starts one of more."""
+    buffers = dict(policy.named_buffers())
+    layers = sum(1 for name in buffers if name[0] == "w" and name[1:].isdigit())
+    pad = lambda w: torch.cat([w.new_zeros(n, w.shape[1]), w])  # noqa: E731  (n_obs, out) -> (n + n_obs, out)
+    weights = [pad(buffers["w0"]).T, *(buffers[f"w{i}"].T for i in range(1, layers))]
+    return DeterministicPolicy(weights, [buffers[f"b{i}"] for i in range(layers)], u_max, residual=residual,
+                               skip=pad(buffers["skip"]).T if "skip" in buffers else None)
+
+
 @torch.no_grad()
 def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str = "agent.init_policy") -> None:
     """Start ``actor`` (from `make_actor`) as an exported policy (`DeterministicPolicy`'s buffers w0, b0, ...):

@@ -1,16 +1,18 @@
 """Polishing an actor by the gradient of its compensation through the batched env (the ``polish`` group).
 
-Each iteration runs ``envs`` episodes of ``horizon_s`` from rest, each on a window of the training pool and
-(robust training) its own drawn plant, with gradients kept through the winch, the drive's delay and the
-observations (back-propagation through time: the env's dynamics are torch operations), and takes one Adam step
-on the mean over the episodes of ln(e_rms^2 / z_rms^2) scored from ``settle_s``: the log of each episode's
-relative squared error, so that a calm sea's millimetres weigh as a rough one's decimetres and the design model
-as much as a heavy payload. An episode above ``max_error`` relative RMS error (an unstable loop, whose gradient
-grows exponentially through time) is left out of the step; a step whose gradient is not finite is skipped; the
-gradient norm is clipped at ``clip``. Every ``validate_every`` iterations the actor runs a fixed batch of
-``envs`` x 4 episodes (their own seeds) without gradients, and the actor of the best such validation is kept.
-A first-order policy gradient of a differentiable simulator (analytic policy gradients, as in Freeman et al.,
-"Brax", 2021); the actor sees only its observation."""
+Each iteration runs ``envs`` episodes of ``horizon_s`` from rest, each on a window of the training pool and (robust
+training) its own drawn plant, with gradients kept through the winch, the drive's delay and the observations (back-
+propagation through time: the env's dynamics are torch operations), and takes one Adam step on the mean over the
+episodes, scored from ``settle_s``, of ``loss``: ``log``, ln(e_rms^2 / z_rms^2), the log of each episode's relative
+squared error, so that a calm sea's millimetres weigh as a rough one's decimetres and the design model as much as a
+heavy payload; or ``compensation``, e_rms / z_rms = 1 - compensation % / 100, so that a point of compensation weighs
+alike in every episode (where the rope limit binds, the points to gain are many). An episode above ``max_error``
+relative RMS error (an unstable loop, whose gradient grows exponentially through time) is left out of the step; a
+step whose gradient is not finite is skipped; the gradient norm is clipped at ``clip``. Every ``validate_every``
+iterations the actor runs a fixed batch of ``envs`` x 4 episodes (their own seeds) without gradients, and the actor
+of the best such validation is kept. A first-order policy gradient of a differentiable simulator (analytic policy
+gradients, as in Freeman et al., "Brax", 2021); the actor sees only its observation (behind the env's
+transforms: a base law's command, the frames TorchRL's ``CatFrames`` stacks, all on the graph)."""
 
 from __future__ import annotations
 
@@ -22,23 +24,25 @@ from dataclasses import dataclass
 import pandas as pd
 import torch
 from tensordict.nn import TensorDictSequential
+from torchrl.envs import EnvBase
 
 from ahc.config_keys import is_number
-from ahc.envs import HeaveCompensationEnv
 
 POLISH_KINDS = ("none", "gradient")
+POLISH_LOSSES = ("log", "compensation")
 #: Validation episodes, in batches of ``envs``, and the seed offset of their envs (training uses 0, 1, ...).
 VALIDATION_BATCHES, VALIDATION_SEED = 4, 1_000_000
 
 
 @dataclass(frozen=True)
 class PolishConfig:
-    """kind: none | gradient; iterations: Adam steps; lr: Adam's learning rate; envs: episodes per step;
-    horizon_s [s]: an episode's length; settle_s [s]: its start-up left out of the score; max_error [-]: the
-    relative RMS error above which an episode is left out of the step; clip: the gradient norm's bound;
-    validate_every: iterations between validations."""
+    """kind: none | gradient; loss: log | compensation (the module's docstring); iterations: Adam steps; lr: Adam's
+    learning rate; envs: episodes per step; horizon_s [s]: an episode's length; settle_s [s]: its start-up left out
+    of the score; max_error [-]: the relative RMS error above which an episode is left out of the step; clip: the
+    gradient norm's bound; validate_every: iterations between validations."""
 
     kind: str = "none"
+    loss: str = "log"
     iterations: int = 600
     lr: float = 1e-4
     envs: int = 32
@@ -51,6 +55,8 @@ class PolishConfig:
     def __post_init__(self) -> None:
         if self.kind not in POLISH_KINDS:
             raise ValueError(f"polish.kind must be one of {list(POLISH_KINDS)}, got {self.kind!r}")
+        if self.loss not in POLISH_LOSSES:
+            raise ValueError(f"polish.loss must be one of {list(POLISH_LOSSES)}, got {self.loss!r}")
         for key in ("iterations", "envs", "validate_every"):
             v = getattr(self, key)
             if not (is_number(v) and isinstance(v, int) and v >= 1):
@@ -65,7 +71,7 @@ class PolishConfig:
                              f"got {s!r}")
 
 
-def episode_errors(actor: TensorDictSequential, env: HeaveCompensationEnv, steps: int, settle: int) -> torch.Tensor:
+def episode_errors(actor: TensorDictSequential, env: EnvBase, steps: int, settle: int) -> torch.Tensor:
     """(B,) each env's relative squared error e_rms^2 / z_rms^2 over steps [settle, steps) of one episode from
     its reset, e = z_w + z_winch; differentiable in the actor's parameters when gradients are enabled."""
     td = env.reset()
@@ -79,30 +85,35 @@ def episode_errors(actor: TensorDictSequential, env: HeaveCompensationEnv, steps
     return torch.stack(err).square().mean(0) / torch.stack(heave).square().mean(0)
 
 
-def polish_actor(actor: TensorDictSequential, make_env: Callable[[int], HeaveCompensationEnv], cfg: PolishConfig,
-                 dt: float) -> pd.DataFrame:
+def polish_actor(actor: TensorDictSequential, make_env: Callable[[int], EnvBase], cfg: PolishConfig,
+                 dt: float, report: Callable[[dict], None] | None = None) -> pd.DataFrame:
     """Polish ``actor`` in place (it ends as its best validated iterate); make_env(seed): a fresh env of
     ``cfg.envs`` episodes whose draws follow from ``seed``; dt [s]: the env's step. Returns one row per step
     (stage ``step``: iteration, loss, kept episodes, median and worst compensation % of its episodes, gradient
-    norm) and per validation (stage ``validation``: validation_log_error, its median and worst compensation %,
-    and whether it is kept)."""
+    norm) and per validation (stage ``validation``: validation_loss, the loss the best is kept by,
+    validation_log_error, its mean, median and worst compensation %, and whether it is kept); ``report``, if given,
+    is called with each validation's row as it is made."""
     steps, settle = round(cfg.horizon_s / dt), round(cfg.settle_s / dt)
     params = list(actor.parameters())
     optim = torch.optim.Adam(params, lr=cfg.lr)
     rows, best = [], (math.inf, copy.deepcopy(actor.state_dict()))
+    episode_loss = (lambda rel: rel.log().mean()) if cfg.loss == "log" else (lambda rel: rel.sqrt().mean())
 
     def validate(iteration: int) -> None:
         nonlocal best
         with torch.no_grad():
             rel = torch.cat([episode_errors(actor, make_env(VALIDATION_SEED + i), steps, settle)
                              for i in range(VALIDATION_BATCHES)])
-        score, comp = float(rel.log().mean()), 100 * (1 - rel.sqrt())
+        score, comp = float(episode_loss(rel)), 100 * (1 - rel.sqrt())
         kept = score < best[0]
         if kept:
             best = (score, copy.deepcopy(actor.state_dict()))
-        rows.append({"stage": "validation", "iteration": iteration, "validation_log_error": score,
+        rows.append({"stage": "validation", "iteration": iteration, "validation_loss": score,
+                     "validation_log_error": float(rel.log().mean()), "validation_mean_pct": float(comp.mean()),
                      "validation_median_pct": float(comp.median()), "validation_worst_pct": float(comp.min()),
                      "kept": kept})
+        if report is not None:
+            report(rows[-1])
 
     validate(0)
     for it in range(1, cfg.iterations + 1):
@@ -112,7 +123,7 @@ def polish_actor(actor: TensorDictSequential, make_env: Callable[[int], HeaveCom
         row = {"stage": "step", "iteration": it, "kept_episodes": int(keep.sum()), "median_pct": float(comp.median()),
                "worst_pct": float(comp.min())}
         if keep.any():
-            loss = rel[keep].log().mean()
+            loss = episode_loss(rel[keep])
             optim.zero_grad(set_to_none=True)
             loss.backward()
             norm = torch.nn.utils.clip_grad_norm_(params, cfg.clip)

@@ -53,6 +53,20 @@ REPLAY_KEYS = ("observation", "action", ("next", "observation"), ("next", "rewar
 CONFIG_ORDER = "config_yaml"
 
 
+def observation_transforms(env_cfg: EnvConfig, history: int, base_law: LinearLaw | None = None,
+                           estimator: KalmanHeaveEstimator | None = None) -> list:
+    """The env transforms between the env's observation and the networks', in order: the estimator (the law and
+    the frames see its estimate), the base law's command (`BaseLawObservation`), the history's frames."""
+    transforms = []
+    if estimator is not None:
+        transforms.append(KalmanHeaveObservation(estimator, env_cfg.episode_steps))
+    if base_law is not None:
+        transforms.append(BaseLawObservation(base_law, env_cfg.u_max))
+    if history > 1:
+        transforms.append(history_transform(history))
+    return transforms
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """envs: winches stepped together; total_frames: transitions to collect (the paper: 150 episodes
@@ -174,13 +188,8 @@ class Trainer:
             disturbance=self.disturbance, seed=self.seed * 1_000_003 + self.state.frames, sensor=self.sensor,
             actuator=self.actuator, plants=self.plants,
         )
-        transforms = [InitTracker()]  # is_init: the OU noise restarts with each episode
-        if self.estimator is not None:  # before the history: the frames stack the estimates
-            transforms.append(KalmanHeaveObservation(self.estimator, self.env_cfg.episode_steps))
-        if self.base_law is not None:  # after the estimator (the law sees the estimate), before the history
-            transforms.append(BaseLawObservation(self.base_law, self.env_cfg.u_max))
-        if self.agent.config.history > 1:
-            transforms.append(history_transform(self.agent.config.history))
+        transforms = [InitTracker(), *observation_transforms(self.env_cfg, self.agent.config.history,
+                                                            self.base_law, self.estimator)]
         return TransformedEnv(env, Compose(*transforms) if len(transforms) > 1 else transforms[0])
 
     def evaluate(self) -> pd.DataFrame:

@@ -25,14 +25,15 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 from torchrl.checkpoint import Checkpoint, resolve_checkpoint_path, resume_config
+from torchrl.envs import Compose, EnvBase, TransformedEnv
 
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import BUILTIN
 from ahc.agents.imitation import ImitationConfig, imitate, mpc_teacher
-from ahc.agents.networks import DeterministicPolicy, load_actor_weights, make_actor
+from ahc.agents.networks import DeterministicPolicy, load_actor_weights, make_actor, with_older_inputs
 from ahc.agents.polish import PolishConfig, polish_actor
 from ahc.agents.pool import training_pool
-from ahc.agents.training import CONFIG_ORDER, TrainConfig, Trainer
+from ahc.agents.training import CONFIG_ORDER, TrainConfig, Trainer, observation_transforms
 from ahc.config import (
     base_law_spec, build, build_controller, build_disturbance, build_env_config, build_headings, build_heave_model,
     build_mpc, build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
@@ -61,12 +62,18 @@ def build_agent_config(node) -> AgentConfig:
 
 def initial_policy(path: str | None, env_cfg, layout: ObservationLayout, base_spec: dict | None):
     """The policy of ``agent.init_policy`` (None: none), refused unless it runs at this run's step, sub-steps
-    and bound, on its observation layout and base law."""
+    and bound, on its observation layout and base law; one of fewer history frames (otherwise the same layout)
+    starts this run's as itself, the older frames at zero weight."""
     if path is None:
         return None
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
+    observed = ObservationLayout.from_meta(meta)
+    older = layout.history - observed.history
+    if older > 0 and dataclasses.replace(observed, history=layout.history) == layout:
+        policy = with_older_inputs(policy, older * layout.frame, meta["u_max"], residual=layout.base)
+        observed = layout
     theirs = {"dt": meta["dt"], "n_substeps": meta["n_substeps"], "u_max": meta["u_max"],
-              "observation": ObservationLayout.from_meta(meta), "base": meta.get("base")}
+              "observation": observed, "base": meta.get("base")}
     ours = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "observation": layout,
             "base": base_spec}
     for key, value in ours.items():
@@ -128,14 +135,15 @@ def imitated_policy(imitation: ImitationConfig, agent_cfg: AgentConfig, env_cfg,
 
 
 def polished_policy(polish: PolishConfig, agent_cfg: AgentConfig, env_cfg, winch, pool, layout, init, seed: int,
-                    refusals: dict, **env_kw) -> tuple[DeterministicPolicy, pd.DataFrame]:
+                    base_law, refusals: dict, **env_kw) -> tuple[DeterministicPolicy, pd.DataFrame]:
     """The actor (``init``, or as initialised) after ``polish`` (`ahc.agents.polish`) on the training pool, the
-    run's plants, sensor, drive and noise (``env_kw``), as the policy the RL updates start from, and the polish's
-    table. ``refusals``: setting name -> true where this run has it (the polish steps the env without transforms)."""
+    run's plants, sensor, drive and noise (``env_kw``), behind the base law (None: none) and the history's frames,
+    as the policy the RL updates start from, and the polish's table. ``refusals``: setting name -> true where this
+    run has it (the polish steps the env without an estimator's transform)."""
     for key, present in refusals.items():
         if present:
-            raise ValueError(f"polish={polish.kind} steps the env itself, without the transforms of an estimator, a "
-                             f"base law or a history: this run sets {key}")
+            raise ValueError(f"polish={polish.kind} steps the env without an estimator's transform: this run sets "
+                             f"{key}")
     if agent_cfg.kind == "sac":
         raise ValueError("polish steps a deterministic actor: agent.kind ddpg or td3, got 'sac'")
     actor = agent_actor(agent_cfg, env_cfg.u_max, layout)
@@ -143,11 +151,18 @@ def polished_policy(polish: PolishConfig, agent_cfg: AgentConfig, env_cfg, winch
         load_actor_weights(actor, init)
     episode = dataclasses.replace(env_cfg, episode_steps=round(polish.horizon_s / env_cfg.dt), kernel="torch")
 
-    def make_env(i: int) -> HeaveCompensationEnv:  # the torch kernel: gradients through the winch
-        return HeaveCompensationEnv(pool, episode, winch, batch_size=polish.envs,
-                                    seed=9_000_000 + 1_000_003 * seed + i, **env_kw)
+    def make_env(i: int) -> EnvBase:  # the torch kernel: gradients through the winch, the base law, the frames
+        env = HeaveCompensationEnv(pool, episode, winch, batch_size=polish.envs,
+                                   seed=9_000_000 + 1_000_003 * seed + i, **env_kw)
+        transforms = observation_transforms(env_cfg, agent_cfg.history, base_law)
+        return TransformedEnv(env, Compose(*transforms)) if transforms else env
 
-    table = polish_actor(actor, make_env, polish, env_cfg.dt)
+    def report(row: dict) -> None:
+        print(f"polish {row['iteration']}/{polish.iterations}: validation loss {row['validation_loss']:.5g}, "
+              f"compensation mean {row['validation_mean_pct']:.2f} %, median {row['validation_median_pct']:.2f} %, "
+              f"worst {row['validation_worst_pct']:.2f} %{' (best)' if row['kept'] else ''}", flush=True)
+
+    table = polish_actor(actor, make_env, polish, env_cfg.dt, report=report)
     return DeterministicPolicy.from_actor(actor, env_cfg.u_max), table
 
 
@@ -243,11 +258,10 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         atomic_write_csv(out / "imitation.csv", imitation_table)
     polish = build(PolishConfig, cfg.get("polish") or {}, "polish")
     if polish.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor
-        refusals = {f"estimator={estimator.kind}": estimator.kind != "none", "agent.base": base_law is not None,
-                    f"agent.history={agent_cfg.history}": agent_cfg.history > 1}
+        refusals = {f"estimator={estimator.kind}": estimator.kind != "none"}
         init, polish_table = polished_policy(polish, agent_cfg, env_cfg, winch, pool, layout, init, int(cfg.seed),
-                                             refusals, noise=noise, disturbance=dist, sensor=sensor, actuator=actuator,
-                                             plants=plants)
+                                             base_law, refusals, noise=noise, disturbance=dist, sensor=sensor,
+                                             actuator=actuator, plants=plants)
         atomic_write_csv(out / "polish.csv", polish_table)
     agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init,
                        plant_keys=len(plants.ranges))
