@@ -23,7 +23,7 @@ hydra:
   mode: MULTIRUN
   sweeper:
     params:
-      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,ddpg_noise,ddpg_robust,td3_preview
+      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,ddpg_allsea,ddpg_noise,ddpg_robust,td3_preview
       perturbation: glob(*)
   sweep:
     dir: runs/robustness/${now:%Y-%m-%d_%H-%M-%S}

@@ -11,14 +11,14 @@ defaults:
 
 seeds: [5000]       # never a training seed (ahc-train draws its pool, validation 1000 and final 2000 elsewhere)
 traces:
-  enabled: false    # 14 jobs x 4 seas x 10000 s; traces.enabled=true to keep them
+  enabled: false    # 16 jobs x 4 seas x 10000 s; traces.enabled=true to keep them
 skip_existing: true # re-running the command with hydra.sweep.dir=<dir> completes a killed suite
 
 hydra:
   mode: MULTIRUN
   sweeper:
     params:
-      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,td3_preview
+      controller: pd,feedforward,lqi,sliding_mode,mpc_predicted,ddpg,ddpg_allsea,td3_preview
       ship.heading_deg: 135,90
   sweep:
     dir: runs/suite/${now:%Y-%m-%d_%H-%M-%S}

@@ -170,6 +170,19 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
     assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 1.0
 
 
+def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_in_beam_seas(tmp_path):
+    # docs/training.md ("A residual on the LQI, polished through the env"): on these 400 s beam seas (seed 0)
+    # ddpg_allsea gives 99.84 / 87.03 / 65.67 / 56.24 %, the LQI (at 100 Hz) 99.62 / 86.96 / 65.35 / 55.74 %, the PD
+    # 87.60 / 79.84 / 58.71 / 49.54 %
+    pct = {}
+    for name in ("pd", "lqi", "ddpg_allsea"):
+        proc, out = _run(tmp_path, f"controller={name}", "ship.heading_deg=90", "traces=false", name=name)
+        assert proc.returncode == 0, proc.stderr
+        pct[name] = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
+    assert (pct["ddpg_allsea"] > pct["pd"] + 5).all()
+    assert (pct["ddpg_allsea"] > pct["lqi"]).all()
+
+
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
     # docs/training.md ("Polishing td3_preview"): on these 400 s beam seas (seed 0) td3_preview gives 98.40 / 89.27 /
     # 71.32 / 62.52 % behind its predictor (startup_order 6, the one it was polished behind: policy.json's), 95.24 /
@@ -202,7 +215,8 @@ def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor
         ("settle_s=400", "settle_s = 400 s leaves fewer than 2 samples of a 400 s history"),
         ("+controller.gain=2", "unknown key(s) ['gain'] in 'controller'"),
         ("controller=policy controller.path=builtin:nope",
-         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_noise', 'ddpg_robust', 'td3_preview']"),
+         "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_allsea', 'ddpg_noise', 'ddpg_robust', "
+         "'td3_preview']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
         ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
