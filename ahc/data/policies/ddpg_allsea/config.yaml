@@ -80,7 +80,7 @@ agent:
   - 256
   - 256
   actor_skip: true
-  history: 16
+  history: 64
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
@@ -88,7 +88,7 @@ agent:
   alpha_lr: 0.0003
   base: lqi
   actor_warmup: 10000
-  init_policy: runs/s23/lqi_res_h16_beam/policy
+  init_policy: runs/s23/allsea_h64/policy
   critic_plant: false
 noise:
   kind: none

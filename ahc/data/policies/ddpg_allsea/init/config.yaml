@@ -88,7 +88,7 @@ agent:
   alpha_lr: 0.0003
   base: lqi
   actor_warmup: 10000
-  init_policy: runs/s23/lqi_res_h16/policy
+  init_policy: runs/s23/lqi_res_h16_beam/policy
   critic_plant: false
 noise:
   kind: none
@@ -123,7 +123,7 @@ train_seas:
   weights: null
   heading_deg:
   - 90
-  - 120
+  - 135
   slew_deg: null
   sampling: random
 train_plant:
@@ -133,8 +133,8 @@ imitation:
 polish:
   kind: gradient
   loss: compensation
-  iterations: 800
-  lr: 0.0001
+  iterations: 500
+  lr: 5.0e-05
   envs: 32
   horizon_s: 30.0
   settle_s: 10.0
