@@ -42,6 +42,28 @@ def _env_factory(pool, steps, envs, plants=None, dtype=torch.float64):
                                              plants=plants)
 
 
+def _assert_gradient_is_the_central_difference(actor, make_env, weights, h, steps=60, settle=10):
+    """Back-propagates the mean episode error of a fresh ``make_env()`` and checks d/d(weight) against the central
+    difference of step ``h`` for each (parameter name, index) in ``weights``; each weight must matter."""
+    params = dict(actor.named_parameters())
+    episode_errors(actor, make_env(), steps, settle).mean().backward()
+    for name, index in weights:
+        p = params[name]
+        with torch.no_grad():
+            p[index] += h
+            up = episode_errors(actor, make_env(), steps, settle).mean()
+            p[index] -= 2 * h
+            down = episode_errors(actor, make_env(), steps, settle).mean()
+            p[index] += h
+        numeric = float((up - down) / (2 * h))
+        assert abs(numeric) > 1e-9  # the weight matters (the difference's rounding: ~1e-11)
+        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+
+
+def _first_layer(actor) -> str:
+    return next(n for n, _ in actor.named_parameters() if n.endswith("mlp.0.weight"))
+
+
 def test_the_back_propagated_gradient_is_the_finite_differences():
     """d(mean episode error)/d(weight) through 60 steps of two drawn plants with drive delays (the command queue
     on the graph) equals the central difference, for three weights of the MLP and the linear path."""
@@ -49,22 +71,11 @@ def test_the_back_propagated_gradient_is_the_finite_differences():
     agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
     actor = agent.actor.double()
     plants = PlantDistribution("random", {"m": [500.0, 5000.0], "actuator_latency_s": [0.02, 0.08]})
-    make_env = _env_factory(_pool(), 60, 2, plants)
-    params = dict(actor.named_parameters())
-    loss = episode_errors(actor, make_env(3), 60, 10).mean()
-    loss.backward()
-    first, skip = next(n for n in params if n.endswith("mlp.0.weight")), next(n for n in params if "linear" in n)
-    for name, index in ((first, (3, 2)), (skip, (0, 1)), (first, (10, 5))):
-        p, h = params[name], 1e-8  # the saturations make the error kinked: a small step stays on one side
-        with torch.no_grad():
-            p[index] += h
-            up = episode_errors(actor, make_env(3), 60, 10).mean()
-            p[index] -= 2 * h
-            down = episode_errors(actor, make_env(3), 60, 10).mean()
-            p[index] += h
-        numeric = float((up - down) / (2 * h))
-        assert abs(numeric) > 1e-9  # the weight matters (the difference's rounding: ~1e-11)
-        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+    make = _env_factory(_pool(), 60, 2, plants)
+    first, skip = _first_layer(actor), next(n for n, _ in actor.named_parameters() if "linear" in n)
+    # the saturations make the error kinked: a small step stays on one side
+    _assert_gradient_is_the_central_difference(actor, lambda: make(3), [(first, (3, 2)), (skip, (0, 1)),
+                                                                       (first, (10, 5))], h=1e-8)
 
 
 def test_the_gradient_through_the_stacked_frames_is_the_finite_differences():
@@ -83,20 +94,9 @@ def test_the_gradient_through_the_stacked_frames_is_the_finite_differences():
     actor = make_agent(cfg, 10.0, 2, layout=layout, init_policy=start).actor.double()
     make = _env_factory(_pool(), 60, 2)
     make_env = lambda: TransformedEnv(make(3), history_transform(4))  # noqa: E731
-    episode_errors(actor, make_env(), 60, 10).mean().backward()
-    name = next(n for n in dict(actor.named_parameters()) if n.endswith("mlp.0.weight"))
-    p = dict(actor.named_parameters())[name]
-    for index in ((3, 0), (7, 2), (12, layout.width - 1)):  # the oldest frame's e and z_winch; the newest's last
-        h = 1e-8
-        with torch.no_grad():
-            p[index] += h
-            up = episode_errors(actor, make_env(), 60, 10).mean()
-            p[index] -= 2 * h
-            down = episode_errors(actor, make_env(), 60, 10).mean()
-            p[index] += h
-        numeric = float((up - down) / (2 * h))
-        assert abs(numeric) > 1e-9
-        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+    name = _first_layer(actor)  # the oldest frame's e and z_winch; the newest frame's last channel
+    _assert_gradient_is_the_central_difference(actor, make_env, [(name, (3, 0)), (name, (7, 2)),
+                                                                 (name, (12, layout.width - 1))], h=1e-8)
 
 
 def test_the_gradient_through_a_base_law_is_the_finite_differences():
@@ -123,20 +123,10 @@ def test_the_gradient_through_a_base_law_is_the_finite_differences():
             peak = max(peak, float(td["action"].abs().max()))  # the applied command [same unit as u_max]
             td = env.step(td)["next"]
     assert 0.5 < peak < 9.0
-    episode_errors(actor, make_env(), 60, 10).mean().backward()
-    name = next(n for n in dict(actor.named_parameters()) if n.endswith("mlp.0.weight"))
-    p = dict(actor.named_parameters())[name]
-    for index in ((3, layout.frame - 1), (7, layout.frame - 1), (12, 0)):  # u_base / u_max twice; e
-        h = 1e-7
-        with torch.no_grad():
-            p[index] += h
-            up = episode_errors(actor, make_env(), 60, 10).mean()
-            p[index] -= 2 * h
-            down = episode_errors(actor, make_env(), 60, 10).mean()
-            p[index] += h
-        numeric = float((up - down) / (2 * h))
-        assert abs(numeric) > 1e-9
-        assert float(p.grad[index]) == pytest.approx(numeric, rel=1e-3)
+    name = _first_layer(actor)  # u_base / u_max twice; e
+    _assert_gradient_is_the_central_difference(actor, make_env, [(name, (3, layout.frame - 1)),
+                                                                 (name, (7, layout.frame - 1)), (name, (12, 0))],
+                                               h=1e-7)
 
 
 @pytest.mark.parametrize("loss", ["log", "compensation"])
