@@ -1,6 +1,8 @@
 """What a policy observes: history frames (CatFrames) aligned in time, the drive's signals, the layout
 recorded with the policy, and refusals when a policy is run without what it needs."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
@@ -104,6 +106,8 @@ def test_a_policy_with_history_is_refused_without_it(tmp_path):
                                          r"1 frame\(s\) of 6.*its policy.json \('observation'\)"):
         run_actor(agent.policy(), exo, drive=True)
     layout = ObservationLayout(drive=True, history=3)
+    assert ObservationLayout.from_meta({"observation": {**layout.to_dict(), "history_inputs": "heave"}}) \
+        == replace(layout, history_inputs="heave")
     export_policy(agent.policy(), tmp_path / "p", {"dt": 0.1, "n_substeps": 10, "u_max": 10.0,
                                                    "observation": layout.to_dict()}, onnx=False)
     policy, meta = load_policy(tmp_path / "p")
@@ -113,13 +117,18 @@ def test_a_policy_with_history_is_refused_without_it(tmp_path):
     torch.testing.assert_close(policy(obs), expected, rtol=1e-5, atol=1e-5)
 
 
-def test_a_history_below_one_is_refused_by_name():
+def test_a_bad_history_setting_is_refused_by_name():
     with pytest.raises(ValueError, match="agent.history must be an integer >= 1, got 0"):
         AgentConfig(history=0)
     with pytest.raises(ValueError, match="observation history must be an integer >= 1, got 0"):
         history_transform(0)
     with pytest.raises(ValueError, match="env.observe_drive must be true or false, got 'yes'"):
         EnvConfig(observe_drive="yes")
+    with pytest.raises(ValueError, match=r"agent.history_inputs must be one of \['all', 'heave'\], got 'drive'"):
+        AgentConfig(history_inputs="drive")
+    with pytest.raises(ValueError, match=r"observation history_inputs must be one of \['all', 'heave'\]"):
+        ObservationLayout.from_meta({"observation": {"preview": 0, "drive": True, "history": 4,
+                                                     "history_inputs": "pressure"}})
 
 
 def test_the_pressure_channel_settles_at_the_payload_over_the_design_payload():

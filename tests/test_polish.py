@@ -194,11 +194,14 @@ def test_ahc_train_polishes_before_the_updates_and_validates_the_polished_actor(
     np.testing.assert_allclose(first, last)  # the actor did not move in the critic's warm-up: the polished one
     import json
     assert json.loads((out / "policy" / "policy.json").read_text())["polish"]["iterations"] == 2
-    framed = tmp_path / "framed"  # 2 frames started from the one-frame policy: its first validation is the same
+    framed = tmp_path / "framed"  # 3 frames of which the older carry the heave only, started from the one-frame
     proc = run_app("train", f"hydra.run.dir={framed}", *TINY, *POLISH, "train_plant=robust", "agent=ddpg_error",
-                   "agent.init_policy=builtin:ddpg", "agent.actor_warmup=100000", "agent.history=2")
+                   "agent.init_policy=builtin:ddpg", "agent.actor_warmup=100000", "agent.history=3",
+                   "agent.history_inputs=heave")  # policy: its first validation is the same
     assert proc.returncode == 0, proc.stderr
     start = [pd.read_csv(run / "polish.csv").iloc[0]["validation_loss"] for run in (out, framed)]
     assert start[1] == pytest.approx(start[0], rel=1e-6)
+    observed = json.loads((framed / "policy" / "policy.json").read_text())["observation"]
+    assert observed["history"] == 3 and observed["history_inputs"] == "heave"
     bad = run_app("train", f"hydra.run.dir={tmp_path / 'bad'}", *TINY, *POLISH, "noise=high", "estimator=kalman")
     assert bad.returncode != 0 and "this run sets estimator=kalman" in bad.stderr

@@ -5,6 +5,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 
 import numpy as np
 import onnxruntime
@@ -297,6 +298,45 @@ def test_a_one_frame_policy_starts_an_actor_of_more_frames_as_itself():
     torch.testing.assert_close(widened(obs), expected, rtol=0, atol=1e-6)
     torch.testing.assert_close(actor, expected, rtol=1e-4, atol=1e-5)
     assert float(widened.w0[: 3 * layout.frame].abs().max()) == 0.0 and widened.w0.shape[0] == layout.width
+
+
+def test_a_heave_history_reads_only_the_older_frames_heave_and_rate():
+    """agent.history_inputs=heave: with random weights, changing every channel of the 3 older frames but the heave
+    and its rate leaves the actor's command before its tanh (and its exported snapshot's command) unchanged, and
+    changing an older frame's heave changes it; the snapshot's first layer and linear path are zero on the unread
+    inputs, the snapshot started again as an actor gives its command, and a policy that reads them is refused."""
+    from ahc.agents.networks import load_actor_weights, make_actor
+
+    layout = ObservationLayout(drive=True, pressure=True, history=4, history_inputs="heave")
+    actor = make_actor(10.0, (0.01, 0.01, 0.5, 0.5), hidden=(32, 32), layout=layout, features="error", skip=True)
+    g = torch.Generator().manual_seed(4)
+    with torch.no_grad():
+        for p in actor.parameters():
+            p.copy_(torch.randn(p.shape, generator=g) * 0.3)
+    obs = torch.randn(64, layout.width, generator=g) * torch.tensor([0.02, 0.02, 0.5, 0.5, 0.3, 0.3, 0.1] * 4)
+    other, heave = obs.clone(), obs.clone()
+    other[:, layout.unread] += torch.randn(64, len(layout.unread), generator=g)
+    heave[:, 0] += 0.01  # the oldest frame's heave [m]
+    run = lambda o: actor(TensorDict({"observation": o}, [64]))  # noqa: E731
+    snapshot = DeterministicPolicy.from_actor(actor, 10.0)
+    with torch.no_grad():
+        u, param = run(obs)["action"], run(obs)["param"]
+        torch.testing.assert_close(run(other)["param"], param, rtol=0, atol=0)
+        assert float((run(heave)["param"] - param).abs().min()) > 1e-4
+        torch.testing.assert_close(snapshot(obs), u, rtol=1e-4, atol=1e-5)
+        torch.testing.assert_close(snapshot(other), snapshot(obs), rtol=0, atol=0)
+    assert float(snapshot.w0[layout.unread].abs().max()) == 0.0 and float(snapshot.skip[layout.unread].abs().max()) == 0
+    again = make_actor(10.0, (0.01, 0.01, 0.5, 0.5), hidden=(32, 32), layout=layout, features="error", skip=True)
+    load_actor_weights(again, snapshot)
+    with torch.no_grad():
+        torch.testing.assert_close(again(TensorDict({"observation": obs}, [64]))["action"], u, rtol=1e-4, atol=1e-5)
+    every = make_actor(10.0, (0.01, 0.01, 0.5, 0.5), hidden=(32, 32), layout=replace(layout, history_inputs="all"),
+                       features="error", skip=True)
+    with torch.no_grad():
+        for p in every.parameters():
+            p.copy_(torch.randn(p.shape, generator=g) * 0.3)
+    with pytest.raises(ValueError, match="reads channels of older history frames .* \\(agent.history_inputs\\)"):
+        load_actor_weights(again, DeterministicPolicy.from_actor(every, 10.0))
 
 
 @pytest.mark.parametrize("kind", ["ddpg", "sac"])

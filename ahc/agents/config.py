@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ahc.envs.observation import HISTORY_INPUTS
+
 AGENTS = ("ddpg", "td3", "sac")
 #: the networks' input features: the observation as it is, or its first two entries replaced by the
 #: compensated motion and its rate, [z_w + z_winch, zdot_w + zdot_winch, z_winch, zdot_winch, ...]
@@ -30,7 +32,8 @@ class AgentConfig:
     to the tanh's input beside the MLP, starting at zero (DDPG and TD3): the MPC's unconstrained law is linear
     in the state and the preview, so an imitating actor fits it there exactly (docs/training.md);
     history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
-    1 = the current one only, the paper);
+    1 = the current one only, the paper); history_inputs: all | heave, what the older frames carry to the networks
+    (heave: the MRU's heave and rate only, a memory outside the loop; `ahc.envs.observation`);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1);
     base: null, or one of BASE_LAWS: the actor learns a residual on that law's command (DDPG and TD3);
@@ -60,6 +63,7 @@ class AgentConfig:
     actor_hidden: tuple = field(default=(256, 256))
     actor_skip: bool = False
     history: int = 1
+    history_inputs: str = "all"
     policy_noise: float = 0.2
     noise_clip: float = 0.5
     policy_delay: int = 2
@@ -109,6 +113,8 @@ class AgentConfig:
             raise ValueError(f"agent.tau must be in (0, 1] and agent.gamma in (0, 1), got {self.tau}, {self.gamma}")
         if isinstance(self.actor_warmup, bool) or not (isinstance(self.actor_warmup, int) and self.actor_warmup >= 0):
             raise ValueError(f"agent.actor_warmup must be an integer >= 0, got {self.actor_warmup!r}")
+        if self.history_inputs not in HISTORY_INPUTS:
+            raise ValueError(f"agent.history_inputs must be one of {list(HISTORY_INPUTS)}, got {self.history_inputs!r}")
         for key in ("batch_size", "buffer_size", "policy_delay", "history"):
             v = getattr(self, key)
             if not (isinstance(v, int) and v >= 1):

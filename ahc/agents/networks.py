@@ -37,7 +37,10 @@ class ObservationScale(nn.Module):
     z_winch, zdot_winch]; heave-preview features share z_winch's, the drive's two, the load pressure
     and the base law's command (already fractions of their limits or of the holding pressure) are not
     scaled. z and zdot differ by orders of magnitude between sea states and the compensated motion is
-    millimetres: a network learns faster on features of order one."""
+    millimetres: a network learns faster on features of order one. The inputs the layout leaves unread
+    (``history_inputs`` heave: an older frame's channels but the heave and its rate) have zero rows in the map,
+    and an older frame's heave and rate, no longer a compensated motion in millimetres with ``'error'``, take
+    z_winch's and zdot_winch's scales."""
 
     def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
                  features: str = "paper"):
@@ -50,8 +53,15 @@ class ObservationScale(nn.Module):
             frame[2, 0] = frame[3, 1] = 1.0  # column j is feature j: e = z_w + z_winch, edot likewise
         frame_scale = torch.cat([scale, scale[2].repeat(layout.preview),
                                  torch.ones(layout.frame - MEASUREMENTS - layout.preview)])
-        self.register_buffer("scale", frame_scale.repeat(layout.history))
-        self.register_buffer("map", torch.block_diag(*[frame] * layout.history))
+        full_scale, full_map = frame_scale.repeat(layout.history), torch.block_diag(*[frame] * layout.history)
+        if layout.unread:
+            full_map[layout.unread] = 0.0
+            if features == "error":
+                older = [h * layout.frame + c for h in range(layout.history - 1) for c in (0, 1)]
+                full_scale[older] = scale[[2, 3]].repeat(layout.history - 1)
+        self.register_buffer("scale", full_scale)
+        self.register_buffer("map", full_map)
+        self.unread = list(layout.unread)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         return (obs @ self.map) / self.scale
@@ -59,6 +69,12 @@ class ObservationScale(nn.Module):
     def input_matrix(self) -> torch.Tensor:
         """(n_obs, n_obs): features = obs @ input_matrix()."""
         return self.map / self.scale
+
+    def input_inverse(self) -> torch.Tensor:
+        """(n_obs, n_obs) float64: obs-form weights -> feature-form, M^-1 (M = input_matrix()); with unread inputs
+        the pseudo-inverse, exact for weights that are zero on them."""
+        m = self.input_matrix().double()
+        return torch.linalg.pinv(m) if self.unread else torch.linalg.inv(m)
 
 
 class TwoBranchCritic(nn.Module):
@@ -257,7 +273,13 @@ def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str
     if any(w is None for w in weights) or f"w{len(linears)}" in buffers:
         raise ValueError(f"{name}: the policy has {sum(k.startswith('w') for k in buffers)} layers, this actor "
                          f"{len(linears)}")
-    unfold = torch.linalg.inv(net[0].input_matrix().double())  # features = obs @ M: W0 obs-form = M^-1 w0
+    unfold = net[0].input_inverse()  # features = obs @ M: W0 obs-form = M^-1 w0
+    unread = net[0].unread
+    for key in ("w0", "skip"):
+        w = buffers.get(key)
+        if unread and w is not None and w.shape[0] == unfold.shape[0] and bool(w[unread].abs().max() > 0):
+            raise ValueError(f"{name}: the policy reads channels of older history frames that this actor does not "
+                             "read (agent.history_inputs)")
     for i, (layer, w) in enumerate(zip(linears, weights)):
         if i == 0 and w.shape[0] == unfold.shape[0]:
             w = (unfold @ w.double()).to(layer.weight.dtype)

@@ -62,14 +62,16 @@ def build_agent_config(node) -> AgentConfig:
 
 def initial_policy(path: str | None, env_cfg, layout: ObservationLayout, base_spec: dict | None):
     """The policy of ``agent.init_policy`` (None: none), refused unless it runs at this run's step, sub-steps
-    and bound, on its observation layout and base law; one of fewer history frames (otherwise the same layout)
-    starts this run's as itself, the older frames at zero weight."""
+    and bound, on its observation layout and base law; one of fewer history frames (otherwise the same layout;
+    a one-frame policy's has no older frames to carry) starts this run's as itself, the older frames at zero
+    weight."""
     if path is None:
         return None
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
     observed = ObservationLayout.from_meta(meta)
     older = layout.history - observed.history
-    if older > 0 and dataclasses.replace(observed, history=layout.history) == layout:
+    carried = layout.history_inputs if observed.history == 1 else observed.history_inputs
+    if older > 0 and dataclasses.replace(observed, history=layout.history, history_inputs=carried) == layout:
         policy = with_older_inputs(policy, older * layout.frame, meta["u_max"], residual=layout.base)
         observed = layout
     theirs = {"dt": meta["dt"], "n_substeps": meta["n_substeps"], "u_max": meta["u_max"],
@@ -246,7 +248,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     base_spec = None if agent_cfg.base is None else base_law_spec(agent_cfg.base, env_cfg.dt, env_cfg.u_max)
     base_law = None if base_spec is None else build_controller(base_spec, winch)  # on the design winch
     layout = ObservationLayout(preview=preview.steps, drive=env_cfg.observe_drive, history=agent_cfg.history,
-                               base=base_law is not None, pressure=env_cfg.observe_pressure)
+                               base=base_law is not None, pressure=env_cfg.observe_pressure,
+                               history_inputs=agent_cfg.history_inputs)
     init = initial_policy(agent_cfg.init_policy, env_cfg, layout, base_spec)
     imitation = build_imitation(cfg.get("imitation"))
     if imitation.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor

@@ -10,6 +10,10 @@ Table 2's 1 t; another payload holds at m / m_design - 1), then (if ``base``) th
 classical law a residual policy corrects, u_base / u_max [-] (`ahc.envs.base_law`). A policy with
 ``history`` H > 1 sees the last H frames side by side, oldest first, newest (t_k) last, as TorchRL's
 ``CatFrames`` stacks them; before H frames exist the first one is repeated (``CatFrames``' padding "same").
+With ``history_inputs`` ``heave`` the older frames reach the networks only through their first two channels, the
+MRU's heave and rate (the networks' weights on every other channel of an older frame are zero: the input vector is
+the same, what the policy reads of it is not): the memory is then a filter of the ship's motion, outside the loop,
+and adds no feedback path through the winch's or the drive's past.
 """
 
 from __future__ import annotations
@@ -22,19 +26,23 @@ MEASUREMENTS = 4
 DRIVE_CHANNELS = 2
 PRESSURE_CHANNELS = 1
 BASE_CHANNELS = 1
+#: What the older history frames carry to the networks: every channel, or the MRU's heave and rate only.
+HISTORY_INPUTS = ("all", "heave")
+HEAVE_CHANNELS = 2
 
 
 @dataclass(frozen=True)
 class ObservationLayout:
     """preview: heave-preview samples per frame; drive: the drive's two channels per frame; pressure: the
 load pressure's channel; base: the base law's command as the frame's last channel; history: frames stacked
-(1: the current one only)."""
+(1: the current one only); history_inputs: all | heave, what the older frames carry (the module's docstring)."""
 
     preview: int = 0
     drive: bool = False
     history: int = 1
     base: bool = False
     pressure: bool = False
+    history_inputs: str = "all"
 
     def __post_init__(self) -> None:
         for key, low in (("preview", 0), ("history", 1)):
@@ -44,6 +52,9 @@ load pressure's channel; base: the base law's command as the frame's last channe
         for key in ("drive", "base", "pressure"):
             if not isinstance(getattr(self, key), bool):
                 raise ValueError(f"observation {key} must be true or false, got {getattr(self, key)!r}")
+        if self.history_inputs not in HISTORY_INPUTS:
+            raise ValueError(f"observation history_inputs must be one of {list(HISTORY_INPUTS)}, "
+                             f"got {self.history_inputs!r}")
 
     @property
     def frame(self) -> int:
@@ -66,6 +77,14 @@ load pressure's channel; base: the base law's command as the frame's last channe
         """Features of the whole input: history x frame."""
         return self.history * self.frame
 
+    @property
+    def unread(self) -> list[int]:
+        """Indices of the inputs the networks do not read (``history_inputs`` heave: every channel of an older frame
+        but the heave and its rate)."""
+        if self.history_inputs == "all":
+            return []
+        return [h * self.frame + c for h in range(self.history - 1) for c in range(HEAVE_CHANNELS, self.frame)]
+
     def describe(self) -> str:
         parts = [f"{self.history} frame(s) of {self.frame}: 4 measurements"]
         if self.preview:
@@ -76,21 +95,23 @@ load pressure's channel; base: the base law's command as the frame's last channe
             parts.append("the load pressure (dp / dp_hold - 1)")
         if self.base:
             parts.append("the base law's command (u_base / u_max)")
-        return f"{self.width} inputs = " + ", ".join(parts)
+        older = "; the older frames read for the heave and its rate only" if self.unread else ""
+        return f"{self.width} inputs = " + ", ".join(parts) + older
 
     def to_dict(self) -> dict:
         return {"preview": self.preview, "drive": self.drive, "history": self.history, "base": self.base,
-                "pressure": self.pressure, "width": self.width}
+                "pressure": self.pressure, "history_inputs": self.history_inputs, "width": self.width}
 
     @classmethod
     def from_meta(cls, meta: dict) -> "ObservationLayout":
         """The layout a policy.json records (``observation``); a policy exported before the entry existed
-        observes the 4 measurements and its preview; one from before ``base`` or ``pressure``, neither."""
+        observes the 4 measurements and its preview; one from before ``base`` or ``pressure``, neither; one from
+        before ``history_inputs``, every channel of its frames."""
         entry = meta.get("observation")
         if entry is None:
             return cls(preview=int((meta.get("preview") or {}).get("steps", 0)))
         return cls(int(entry["preview"]), bool(entry["drive"]), int(entry["history"]), bool(entry.get("base", False)),
-                   bool(entry.get("pressure", False)))
+                   bool(entry.get("pressure", False)), str(entry.get("history_inputs", "all")))
 
 
 def history_transform(history: int) -> CatFrames:
