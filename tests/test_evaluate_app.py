@@ -154,9 +154,9 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
 
 
 def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_ddpg_does_not(tmp_path):
-    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 97.9 %, with 100 ms of drive
-    # latency 93.9 %, on the design model 99.2 % against ddpg's 99.7 %; on this 400 s moderate history 97.9 / 94.0 /
-    # 99.2 % and ddpg 70.9 / 58.4 / 99.7 %
+    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 99.0 %, with 100 ms of drive
+    # latency 96.5 %, on the design model 99.7 % as ddpg; on this 400 s moderate history 99.0 / 96.5 / 99.8 % and
+    # ddpg 70.9 / 58.4 / 99.7 %
     pct = {}
     for controller in ("ddpg", "ddpg_robust"):
         for case, override in (("nominal", "plant=nominal"), ("5t", "plant=payload_5t"),
@@ -166,8 +166,8 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
             assert proc.returncode == 0, proc.stderr
             pct[controller, case] = pd.read_csv(out / "metrics.csv")["compensation_pct"].iloc[0]
     for case in ("5t", "drive_100ms"):
-        assert pct["ddpg_robust", case] > 93 and pct["ddpg", case] < pct["ddpg_robust", case] - 20
-    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 1.0
+        assert pct["ddpg_robust", case] > 95 and pct["ddpg", case] < pct["ddpg_robust", case] - 20
+    assert pct["ddpg_robust", "nominal"] > pct["ddpg", "nominal"] - 0.3  # issue 16's bar on the design model
 
 
 def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_in_beam_seas(tmp_path):

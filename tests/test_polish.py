@@ -11,6 +11,7 @@ import pytest
 import torch
 
 from ahc.agents import AgentConfig, load_policy, make_agent
+from ahc.agents.export import resolve_policy_path
 from ahc.agents.polish import PolishConfig, episode_errors, polish_actor
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
 from ahc.envs.observation import ObservationLayout
@@ -20,6 +21,8 @@ from ahc.winch import WinchParams
 from conftest import run_app
 
 DT = 0.1
+#: A one-frame policy of 7 channels (the measurements, the drive, the load pressure): session 22's ddpg_robust.
+ONE_FRAME = resolve_policy_path("builtin:ddpg_robust") / "init"
 CFG = AgentConfig(features="error", obs_scale=(0.01, 0.01, 0.5, 0.5), gamma=0.95, actor_bias=False, actor_skip=True)
 
 
@@ -67,7 +70,7 @@ def _first_layer(actor) -> str:
 def test_the_back_propagated_gradient_is_the_finite_differences():
     """d(mean episode error)/d(weight) through 60 steps of two drawn plants with drive delays (the command queue
     on the graph) equals the central difference, for three weights of the MLP and the linear path."""
-    policy, _ = load_policy("builtin:ddpg_robust")
+    policy, _ = load_policy(ONE_FRAME)
     agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
     actor = agent.actor.double()
     plants = PlantDistribution("random", {"m": [500.0, 5000.0], "actuator_latency_s": [0.02, 0.08]})
@@ -88,7 +91,7 @@ def test_the_gradient_through_the_stacked_frames_is_the_finite_differences():
     from ahc.envs.observation import history_transform
 
     layout = ObservationLayout(drive=True, pressure=True, history=4)
-    policy, meta = load_policy("builtin:ddpg_robust")
+    policy, meta = load_policy(ONE_FRAME)
     start = with_older_inputs(policy, 3 * layout.frame, meta["u_max"])
     cfg = dataclasses.replace(CFG, history=4)
     actor = make_agent(cfg, 10.0, 2, layout=layout, init_policy=start).actor.double()
@@ -131,11 +134,11 @@ def test_the_gradient_through_a_base_law_is_the_finite_differences():
 
 @pytest.mark.parametrize("loss", ["log", "compensation"])
 def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(loss):
-    """The shipped robust actor with its output halved (it compensates about half the heave) on the design model:
+    """Session 22's robust actor with its output halved (it compensates about half the heave) on the design model:
     20 steps of the polish (either loss) bring its validation RMS error down by more than half, and the actor it
     ends with is the best validated one's by that loss (its errors re-run give the table's kept row: the mean log
     relative squared error, or the mean relative RMS error)."""
-    policy, _ = load_policy("builtin:ddpg_robust")
+    policy, _ = load_policy(ONE_FRAME)
     agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
     actor = agent.actor
     with torch.no_grad():

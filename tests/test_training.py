@@ -16,7 +16,7 @@ from tensordict import TensorDict
 from torchrl.checkpoint import Checkpoint
 
 from ahc.agents import AgentConfig, DeterministicPolicy, load_policy, make_agent
-from ahc.agents.export import export_policy
+from ahc.agents.export import export_policy, resolve_policy_path
 from ahc.envs.observation import ObservationLayout
 
 from conftest import run_app
@@ -92,7 +92,7 @@ def test_training_on_every_sea_and_heading_with_history_and_drive(tmp_path):
     best = validation.groupby("frames")["compensation_pct"].mean().idxmax()  # select_on=all: the mean of every run
     meta = json.loads((out / "policy" / "policy.json").read_text())
     assert meta["frames"] == best and meta["observation"] == {"preview": 0, "drive": True, "history": 3, "base": False,
-                                                           "pressure": False, "width": 18}
+                                                           "pressure": False, "history_inputs": "all", "width": 18}
     assert meta["onnx"]["n_obs"] == 18 and meta["trained_on"]["kind"] == "random"
     entities = {c.entity_path for c in rr.chunk.RrdReader(out / "learning_curve.rrd").stream()}
     assert {"/validation/moderate/90deg", "/validation/very_rough/135deg", "/learning/reward"} <= entities
@@ -276,12 +276,12 @@ def test_init_policy_starts_the_actor_and_its_target_as_the_exported_policy():
 
 
 def test_a_one_frame_policy_starts_an_actor_of_more_frames_as_itself():
-    """with_older_inputs: the shipped robust policy (one frame of 7 channels, with its linear path) widened to 4
+    """with_older_inputs: session 22's robust policy (one frame of 7 channels, with its linear path) widened to 4
     frames gives its own command whatever the 3 older frames hold, in the widened snapshot and in a 4-frame actor
     started from it; the older frames' weights are zero (they are what the widened actor then learns)."""
     from ahc.agents.networks import with_older_inputs
 
-    policy, meta = load_policy("builtin:ddpg_robust")
+    policy, meta = load_policy(resolve_policy_path("builtin:ddpg_robust") / "init")
     layout = ObservationLayout(drive=True, pressure=True, history=4)
     widened = with_older_inputs(policy, 3 * layout.frame, meta["u_max"])
     g = torch.Generator().manual_seed(3)

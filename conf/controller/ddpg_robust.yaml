@@ -1,9 +1,9 @@
 # The DDPG policy shipped for plants that differ from the design model (ahc/data/policies/ddpg_robust): it observes
-# the drive (swash angle, rope speed) and the load pressure beside the measurements; session 21's policy (trained on
-# payloads drawn from 250 kg to 10 t, then fine-tuned with the swash time constant, 0.5-2 s, and the drive latency,
-# 0-0.1 s, drawn too: ahc/data/policies/ddpg_robust/init) polished 1,000 steps through the env on drawn plants and
-# the four seas (polish=gradient, the best of 40 validations kept at 750; docs/robustness.md); runs at its own
-# control step (0.1 s, 10 sub-steps).
+# the drive (swash angle, rope speed) and the load pressure beside the measurements, 16 frames (1.6 s) of which the
+# older carry the heave and its rate only (agent.history_inputs=heave); session 22's one-frame policy
+# (ahc/data/policies/ddpg_robust/init) polished 500 + 400 steps through the env on drawn payloads, swash time
+# constants and drive latencies and the four seas (polish=gradient, a quarter of the episodes on the design model;
+# docs/robustness.md, "A memory outside the loop"); runs at its own control step (0.1 s, 10 sub-steps).
 kind: policy
 path: builtin:ddpg_robust
 latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)

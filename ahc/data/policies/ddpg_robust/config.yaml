@@ -80,7 +80,8 @@ agent:
   - 256
   - 256
   actor_skip: true
-  history: 1
+  history: 16
+  history_inputs: heave
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
@@ -88,8 +89,7 @@ agent:
   alpha_lr: 0.0003
   base: null
   actor_warmup: 10000
-  init_policy: builtin:ddpg_robust
-  actor_ema: null
+  init_policy: runs/s24/ship1/policy
   critic_plant: false
 noise:
   kind: none
@@ -137,7 +137,8 @@ imitation:
   kind: none
 polish:
   kind: gradient
-  iterations: 1000
+  loss: log
+  iterations: 400
   lr: 0.0001
   envs: 32
   horizon_s: 30.0

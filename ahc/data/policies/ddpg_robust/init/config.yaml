@@ -87,8 +87,10 @@ agent:
   alpha_init: 1.0
   alpha_lr: 0.0003
   base: null
-  actor_warmup: 4000
-  init_policy: /work/main/runs/robust/s20/drive_pressure_skip/policy
+  actor_warmup: 10000
+  init_policy: builtin:ddpg_robust
+  actor_ema: null
+  critic_plant: false
 noise:
   kind: none
 sensor:
@@ -107,10 +109,21 @@ preview:
   stride: 1
   kind: perfect
 train_seas:
-  kind: fixed
+  kind: random
+  seas:
+  - slight
+  - moderate
+  - rough
+  - very_rough
+  weights: null
+  heading_deg:
+  - 135
+  - 135
+  slew_deg: null
+  sampling: stratified
 train_plant:
   kind: random
-  design_share: 0.0
+  design_share: 0.25
   m:
   - 250.0
   - 10000.0
@@ -122,6 +135,16 @@ train_plant:
   - 0.1
 imitation:
   kind: none
+polish:
+  kind: gradient
+  iterations: 1000
+  lr: 0.0001
+  envs: 32
+  horizon_s: 30.0
+  settle_s: 10.0
+  max_error: 0.5
+  clip: 1.0
+  validate_every: 25
 logger:
   kind: csv
   exp_name: logs
@@ -136,7 +159,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 80000
+  total_frames: 800
   frames_per_batch: 800
   init_random_frames: 800
   utd_ratio: 1.0
@@ -145,7 +168,7 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 3200
+  eval_every: 800
   checkpoint_every: 20000
   select_on: all
 validation:
