@@ -154,9 +154,9 @@ def test_the_shipped_noise_policy_passes_less_sensor_noise_than_the_noise_free_o
 
 
 def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_ddpg_does_not(tmp_path):
-    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 99.0 %, with 100 ms of drive
-    # latency 96.5 %, on the design model 99.7 % as ddpg; on this 400 s moderate history 99.0 / 96.5 / 99.8 % and
-    # ddpg 70.9 / 58.4 / 99.7 %
+    # docs/robustness.md (4 seas x 3000 s, seed 6000, moderate sea): at 5 t ddpg_robust 99.3 %, with 100 ms of drive
+    # latency 96.4 %, on the design model 99.8 % against ddpg's 99.7 %; on this 400 s moderate history 99.2 / 96.4 /
+    # 99.8 % and ddpg 70.9 / 58.4 / 99.7 %
     pct = {}
     for controller in ("ddpg", "ddpg_robust"):
         for case, override in (("nominal", "plant=nominal"), ("5t", "plant=payload_5t"),

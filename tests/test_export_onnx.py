@@ -20,7 +20,7 @@ from ahc.prediction.preview import PreviewConfig
 
 REPO = Path(__file__).resolve().parents[1]
 ATOL = 3e-5  # on u_p in [-10, 10] (3e-6 of u_max): float32 Gemm in onnxruntime against addmm in torch; these wide
-# observations drive ddpg_robust's features to ~1e3 (errors over a 1 cm scale), where it differs by up to 2.2e-5
+# observations drive ddpg_robust's features to ~1e3 (errors over a 1 cm scale), where it differs by up to 1.1e-5
 # (session 22's, one frame: 9.5e-6)
 BATCHES = (1, 37, 1000)
 

@@ -89,7 +89,7 @@ agent:
   alpha_lr: 0.0003
   base: null
   actor_warmup: 10000
-  init_policy: runs/s24/ship1/policy
+  init_policy: runs/s24/ship2/policy
   critic_plant: false
 noise:
   kind: none
@@ -138,7 +138,7 @@ imitation:
 polish:
   kind: gradient
   loss: log
-  iterations: 400
+  iterations: 300
   lr: 0.0001
   envs: 32
   horizon_s: 30.0
