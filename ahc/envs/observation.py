@@ -95,7 +95,7 @@ load pressure's channel; base: the base law's command as the frame's last channe
             parts.append("the load pressure (dp / dp_hold - 1)")
         if self.base:
             parts.append("the base law's command (u_base / u_max)")
-        older = "; the older frames read for the heave and its rate only" if self.unread else ""
+        older = "; of the older frames only the heave and its rate are read" if self.unread else ""
         return f"{self.width} inputs = " + ", ".join(parts) + older
 
     def to_dict(self) -> dict:
