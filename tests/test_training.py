@@ -320,7 +320,8 @@ def test_a_heave_history_reads_only_the_older_frames_heave_and_rate():
     run = lambda o: actor(TensorDict({"observation": o}, [64]))  # noqa: E731
     snapshot = DeterministicPolicy.from_actor(actor, 10.0)
     with torch.no_grad():
-        u, param = run(obs)["action"], run(obs)["param"]
+        out = run(obs)
+        u, param = out["action"], out["param"]
         torch.testing.assert_close(run(other)["param"], param, rtol=0, atol=0)
         assert float((run(heave)["param"] - param).abs().min()) > 1e-4
         torch.testing.assert_close(snapshot(obs), u, rtol=1e-4, atol=1e-5)

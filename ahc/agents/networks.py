@@ -20,7 +20,7 @@ from torch import nn
 from torchrl.data import Bounded
 from torchrl.modules import MLP, ProbabilisticActor, TanhModule, TanhNormal, ValueOperator
 
-from ahc.envs.observation import HEAVE_CHANNELS, MEASUREMENTS, ObservationLayout
+from ahc.envs.observation import MEASUREMENTS, ObservationLayout
 
 #: critic variant -> (state branch, action branch, joint layers)
 CRITICS = {
@@ -57,8 +57,7 @@ class ObservationScale(nn.Module):
         if layout.unread:
             full_map[layout.unread] = 0.0
             if features == "error":
-                older = [h * layout.frame + c for h in range(layout.history - 1) for c in range(HEAVE_CHANNELS)]
-                full_scale[older] = scale[[2, 3]].repeat(layout.history - 1)  # z_winch's, zdot_winch's
+                full_scale[layout.older_heave] = scale[[2, 3]].repeat(layout.history - 1)  # z_winch's, zdot_winch's
         self.register_buffer("scale", full_scale)
         self.register_buffer("map", full_map)
         self.unread = list(layout.unread)

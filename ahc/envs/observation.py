@@ -78,12 +78,18 @@ load pressure's channel; base: the base law's command as the frame's last channe
         return self.history * self.frame
 
     @property
+    def older_heave(self) -> list[int]:
+        """Indices of the older frames' heave and rate (every frame but the newest)."""
+        return [h * self.frame + c for h in range(self.history - 1) for c in range(HEAVE_CHANNELS)]
+
+    @property
     def unread(self) -> list[int]:
         """Indices of the inputs the networks do not read (``history_inputs`` heave: every channel of an older frame
         but the heave and its rate)."""
         if self.history_inputs == "all":
             return []
-        return [h * self.frame + c for h in range(self.history - 1) for c in range(HEAVE_CHANNELS, self.frame)]
+        heave = set(self.older_heave)
+        return [i for i in range((self.history - 1) * self.frame) if i not in heave]
 
     def describe(self) -> str:
         parts = [f"{self.history} frame(s) of {self.frame}: 4 measurements"]
