@@ -17,7 +17,8 @@ from pathlib import Path
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-PACKAGES = ("ahc", "torch", "torchrl", "tensordict", "hydra-core", "rerun-sdk", "pandas", "numpy", "scipy", "numba")
+PACKAGES = ("ahc", "torch", "torchrl", "tensordict", "hydra-core", "rerun-sdk", "pandas", "numpy", "scipy", "numba",
+            "daqp", "osqp", "clarabel", "onnxruntime")  # the last four: the MPC's and the bound's QPs, ONNX policies
 
 
 @contextmanager

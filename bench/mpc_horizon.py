@@ -1,8 +1,8 @@
 """MPC with heave preview: compensation versus horizon, and the solve time per control step.
 
 For each horizon H (steps of 0.1 s) and preview kind (perfect, predicted, none) the MPC runs the
-four paper sea states (seed 0, `duration` s each, one batched OSQP problem as `ahc-evaluate` runs it)
-beside the optimal bound on the same histories. Then one run alone (B = 1, moderate sea) is timed
+four paper sea states (seed 0, `duration` s each, the default `qp: dense` as `ahc-evaluate` runs it; OSQP before
+session 25) beside the optimal bound on the same histories. Then one run alone (B = 1, moderate sea) is timed
 per step, the figure a real-time controller on one winch must meet (the control step is 100 ms).
 
     .venv/bin/python bench/mpc_horizon.py [duration_s]       # default 2000

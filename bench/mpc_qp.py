@@ -1,11 +1,12 @@
-"""The MPC's QP as one block-diagonal problem (`qp: batch`) against one problem per run (`qp: per_run`).
+"""The MPC's QP solved exactly per run (`qp: dense`, DAQP) against OSQP's one block-diagonal problem
+(`qp: batch`) and one problem per run (`qp: per_run`).
 
 The four paper sea states at 135 and 90 deg together (B = 8, seed 4242, `duration` s each, no sensor
-noise), the MPC with its predicted preview at OSQP tolerance `eps`, one thread: the closed loop's wall
-time and each run's compensation % scored from 5 s.
+noise), the MPC with its predicted preview at tolerance `eps` (OSQP's; DAQP's primal), one thread: the closed
+loop's wall time and each run's compensation % scored from 5 s.
 
     .venv/bin/python bench/mpc_qp.py [duration_s] [eps]       # default 600, 1e-5 (the imitation's teacher)
-Last line: per_run_speedup=<batch wall s / per_run wall s>
+Last line: per_run_speedup=<batch wall s / per_run wall s> dense_speedup=<per_run wall s / dense wall s>
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ def main(duration: float = 600.0, eps: float = 1e-5) -> None:
         wall[qp] = time.perf_counter() - t0
         pct = np.round(heave_compensation_pct(exo.z[:, 50:], exo.z[:, 50:] + rollout.states[:, 50:, 3]), 3)
         print(f"{qp}: {wall[qp]:.1f} s; 135 deg {pct[:4].tolist()}; 90 deg {pct[4:].tolist()}")
-    print(f"per_run_speedup={wall['batch'] / wall['per_run']:.2f}")
+    print(f"per_run_speedup={wall['batch'] / wall['per_run']:.2f} dense_speedup={wall['per_run'] / wall['dense']:.2f}")
 
 
 if __name__ == "__main__":

@@ -27,7 +27,9 @@ traces:             # traces.rrd (Rerun; docs/traces.md); traces=false: none
   rate_hz: null     # samples per second kept (null: every record step, 1 / waves.dt); must divide 1 / waves.dt
   window_s: null    # null: the whole history; or [[start, end], ...] s, negative from the end, end null = the end:
                     # [[0, 600], [-600, null]] keeps the first and last 600 s
-threads: 2          # torch.set_num_threads
+threads: 2          # torch.set_num_threads (and onnxruntime's threads with policy_runtime=onnx)
+policy_runtime: torch  # a policy runs as policy.pt2 (torch) | policy.onnx in onnxruntime (onnx: what a deployment
+                       # runs, docs/deployment.md; the actions agree to 3e-5)
 skip_existing: false  # skip a job whose metrics.csv exists from the same config (re-running a killed sweep)
 oracle:             # the optimal bound (oracle_pct, fraction_of_oracle in metrics.csv; docs/optimal.md)
   enabled: true     # about 0.6 s per 1000 s of history

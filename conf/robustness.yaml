@@ -17,6 +17,8 @@ n_substeps: 10      # plant sub-steps per control step: delays resolve to 1 ms (
 traces:
   enabled: false
 threads: 1          # small jobs: torch on 2 threads beside another job on 2 cores runs the policies 6x slower
+policy_runtime: onnx  # the policies as policy.onnx in onnxruntime: the deployed function, 4-9x faster per step than
+                      # the .pt2 program at the batch of 4 (docs/benchmarks.md)
 skip_existing: true # re-running the command with hydra.sweep.dir=<dir> completes a killed study
 
 hydra:

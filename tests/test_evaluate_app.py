@@ -45,7 +45,7 @@ def test_evaluate_writes_metrics_psd_traces_and_run_record(tmp_path):
     rms = np.sqrt(np.mean((moderate["compensated"] - moderate["reference"])[scored] ** 2))
     assert row["compensated_rms_m"] == pytest.approx(rms, rel=1e-6)
     record = json.loads((out / "run.json").read_text())
-    assert record["seed"] == 0 and "numba" in record["versions"]
+    assert record["seed"] == 0 and {"numba", "daqp", "onnxruntime"} <= set(record["versions"])
     again, out2 = _run(tmp_path, "controller=feedforward", "scenario=offset_tracking", "seeds=[0,1]", name="again")
     assert again.returncode == 0
     pd.testing.assert_frame_equal(table, pd.read_csv(out2 / "metrics.csv"))
@@ -181,6 +181,13 @@ def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_i
         pct[name] = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
     assert (pct["ddpg_allsea"] > pct["pd"] + 5).all()
     assert (pct["ddpg_allsea"] > pct["lqi"]).all()
+    # policy.onnx in onnxruntime, the deployment's function (its actions agree with the .pt2's to 3e-5): the same
+    # closed loop to a thousandth of a point
+    proc, out = _run(tmp_path, "controller=ddpg_allsea", "ship.heading_deg=90", "traces=false", "policy_runtime=onnx",
+                     name="ddpg_allsea_onnx")
+    assert proc.returncode == 0, proc.stderr
+    onnx = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
+    assert np.abs(onnx - pct["ddpg_allsea"]).max() < 1e-3
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
@@ -218,6 +225,9 @@ def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor
          "unknown builtin policy 'nope'; available: ['ddpg', 'ddpg_allsea', 'ddpg_noise', 'ddpg_robust', "
          "'td3_preview']"),
         ("controller=policy controller.path=/nonexistent", "controller.path: no policy.pt2 in /nonexistent"),
+        ("policy_runtime=tflite", "policy_runtime must be one of ['torch', 'onnx'], got 'tflite'"),
+        ("controller=policy controller.path=/nonexistent policy_runtime=onnx",
+         "controller.path: no policy.onnx in /nonexistent; export_onnx(folder) writes it from policy.pt2"),
         ("plant.m=0", "plant.m = 0 is out of range: must be finite and > 0"),
         ("controller=ddpg actuator.latency_s=0.015", "actuator.latency_s = 0.015 s is not a multiple of the plant "
                                                      "sub-step 0.01 s"),

@@ -146,7 +146,7 @@ def test_a_batch_is_solved_as_its_runs_alone():
                                     [2], 150.0, 0.1, 0.1)
     both = exogenous(("moderate", "rough"), (2, 2), z, zdot, 0.1, 0.1)
     moved = {}
-    for qp in ("batch", "per_run"):
+    for qp in ("batch", "per_run", "dense"):
         mpc = ModelPredictiveController(MPCConfig(horizon=20, qp=qp))
         batch = run_mpc(mpc, both, WINCH).states[..., 3]
         for b, sea in enumerate(("moderate", "rough")):
@@ -156,6 +156,22 @@ def test_a_batch_is_solved_as_its_runs_alone():
     assert max(moved["batch", s] for s in ("moderate", "rough")) < 2e-4
     assert max(moved["batch", s] for s in ("moderate", "rough")) > 1e-7
     assert max(moved["per_run", s] for s in ("moderate", "rough")) < 1e-9
+    assert max(moved["dense", s] for s in ("moderate", "rough")) < 1e-9
+
+
+def test_the_dense_qp_is_the_exact_solution_that_osqp_converges_to():
+    """DAQP's active-set solution (`qp: dense`) against OSQP run to a tight tolerance on the same closed loop (the
+    rough sea, where the swash bound is active): the same winch states to well below the 0.2 mm that OSQP's
+    default eps leaves, the bounds held."""
+    seas, seeds, z, zdot = _heave("rough", 150.0)
+    exo = exogenous(seas, seeds, z, zdot, 0.1, 0.1)
+    states = {}
+    for qp, eps in (("dense", 1e-9), ("per_run", 1e-10)):
+        mpc = ModelPredictiveController(MPCConfig(horizon=30, preview="perfect", qp=qp, eps=eps, max_iter=100000))
+        states[qp] = run_mpc(mpc, exo, WINCH).states[0]
+    assert np.abs(states["dense"][:, 0]).max() > 0.99 * WINCH.x_p_max  # the swash bound binds
+    assert np.abs(states["dense"][:, 0]).max() <= WINCH.x_p_max + 1e-9
+    assert np.abs(states["dense"][:, 3] - states["per_run"][:, 3]).max() < 1e-8  # OSQP at eps 1e-6: 1.5e-6
 
 
 def test_bad_mpc_and_oracle_settings_are_refused_by_name():
@@ -163,7 +179,7 @@ def test_bad_mpc_and_oracle_settings_are_refused_by_name():
         build_mpc({"kind": "mpc", "horizon": 0}, WINCH)
     with pytest.raises(ValueError, match="controller.preview must be one of"):
         build_mpc({"kind": "mpc", "preview": "crystal_ball"}, WINCH)
-    with pytest.raises(ValueError, match=r"controller.qp must be one of \('batch', 'per_run'\), got 'split'"):
+    with pytest.raises(ValueError, match=r"controller.qp must be one of \('dense', 'batch', 'per_run'\), got 'split'"):
         build_mpc({"kind": "mpc", "qp": "split"}, WINCH)
     with pytest.raises(ValueError, match="controller.predictor"):
         build_mpc({"kind": "mpc", "predictor": {"lags": 3}}, WINCH)

@@ -117,16 +117,44 @@ def _quiet_exporter() -> Iterator[None]:
             logger.setLevel(level)
 
 
-def load_policy(folder: str | Path) -> tuple[torch.nn.Module, dict]:
-    """(policy module, metadata) from a folder written by `export_policy`; clear errors if absent."""
+class OnnxPolicy(torch.nn.Module):
+    """policy.onnx run by onnxruntime (CPU, ``threads`` threads) as a module: observation (B, n_obs) float32 ->
+    u_p (B, 1), the function the deployment runs (docs/deployment.md)."""
+
+    def __init__(self, path: Path, threads: int = 1):
+        super().__init__()
+        import onnxruntime
+
+        options = onnxruntime.SessionOptions()
+        options.intra_op_num_threads = options.inter_op_num_threads = threads
+        self.session = onnxruntime.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+        self.input = self.session.get_inputs()[0].name
+        self.n_inputs = self.session.get_inputs()[0].shape[1]  # n_obs (the batch dimension is dynamic)
+
+    def forward(self, observation: torch.Tensor) -> torch.Tensor:
+        x = observation.detach().to(torch.float32).numpy()
+        return torch.from_numpy(self.session.run(None, {self.input: x})[0])
+
+
+#: `load_policy`'s runtimes: the torch.export program (policy.pt2) or onnxruntime (policy.onnx).
+RUNTIMES = ("torch", "onnx")
+
+
+def load_policy(folder: str | Path, runtime: str = "torch", threads: int = 1) -> tuple[torch.nn.Module, dict]:
+    """(policy module, metadata) from a folder written by `export_policy`, the module policy.pt2's program or,
+    with runtime ``onnx``, policy.onnx in onnxruntime on ``threads`` threads; clear errors if absent."""
+    if runtime not in RUNTIMES:
+        raise ValueError(f"policy_runtime must be one of {list(RUNTIMES)}, got {runtime!r}")
     folder = resolve_policy_path(folder)
-    for name in (PROGRAM, META):
+    for name in (PROGRAM if runtime == "torch" else ONNX, META):
         if not (folder / name).is_file():
-            raise FileNotFoundError(
-                f"controller.path: no {name} in {folder} (expected the 'policy' folder of a training run)"
-            )
+            hint = ("; export_onnx(folder) writes it from policy.pt2" if name == ONNX
+                    else " (expected the 'policy' folder of a training run)")
+            raise FileNotFoundError(f"controller.path: no {name} in {folder}{hint}")
     meta = json.loads((folder / META).read_text())
     for key in ("dt", "n_substeps", "u_max"):
         if key not in meta:
             raise ValueError(f"{folder / META} lacks the key {key!r}")
+    if runtime == "onnx":
+        return OnnxPolicy(folder / ONNX, threads), meta
     return torch.export.load(folder / PROGRAM).module(), meta

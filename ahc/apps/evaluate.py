@@ -29,7 +29,7 @@ from ahc.config import (
     build, build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
     build_scenario, build_sea_states, build_seeds, build_traces, build_winch, refuse_unknown, to_dict,
 )
-from ahc.agents.export import BUILTIN, load_policy
+from ahc.agents.export import BUILTIN, RUNTIMES, load_policy
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
@@ -98,14 +98,18 @@ class Runner:
 
 
 def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams | None = None,
-                 sensor: SensorConfig = SensorConfig(), actuator: ActuatorConfig = ActuatorConfig()) -> Runner:
+                 sensor: SensorConfig = SensorConfig(), actuator: ActuatorConfig = ActuatorConfig(),
+                 policy_runtime: str = "torch", threads: int = 1) -> Runner:
     """A classical law (`build_controller`), the MPC (``kind: mpc``) or, with ``kind: policy``, a trained
     policy from ``controller.path`` (a training run's ``policy`` folder), run at the step it was trained at.
 
     The laws and the MPC are designed on ``winch``; every controller runs on ``plant`` (default: winch),
     seeing the heave through ``sensor``, its commands delayed by ``actuator``. ``controller.latency_compensation``
     (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first (the
-    MPC: its preview, that much further); its name then ends in ``+predict``."""
+    MPC: its preview, that much further); its name then ends in ``+predict``. A policy runs as policy.pt2's
+    program or, with policy_runtime ``onnx``, as policy.onnx in onnxruntime on ``threads`` threads."""
+    if policy_runtime not in RUNTIMES:
+        raise ValueError(f"policy_runtime must be one of {list(RUNTIMES)}, got {policy_runtime!r}")
     values = to_dict(node)
     plant = plant or winch
     compensation = values.pop("latency_compensation", "none")
@@ -125,7 +129,8 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     else:
         refuse_unknown(values, ("kind", "path", "name", "predictor"), "controller")
         path = str(values.get("path"))
-        policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
+        policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path), policy_runtime,
+                                   threads)
         steps, u_max, dt, predictor = int(meta["n_substeps"]), float(meta["u_max"]), float(meta["dt"]), ARConfig()
         preview = policy_preview(build_preview(meta.get("preview")), values.get("predictor"), path)
         layout = ObservationLayout.from_meta(meta)
@@ -201,7 +206,8 @@ def evaluate(cfg: DictConfig, choices: dict[str, str] | None = None) -> dict:
     sensor = build(SensorConfig, cfg.get("sensor", {}), "sensor")
     estimator = build(EstimatorConfig, cfg.get("estimator", {}), "estimator")
     actuator = build(ActuatorConfig, cfg.get("actuator", {}), "actuator")
-    controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator)
+    controller = build_runner(cfg.controller, winch, int(cfg.n_substeps), plant, sensor, actuator,
+                              str(cfg.policy_runtime), int(cfg.threads))
     if controller.trained_behind not in (None, estimator.kind):
         print(f"note: the policy was trained behind estimator={controller.trained_behind}; this evaluation runs it "
               f"behind estimator={estimator.kind}")

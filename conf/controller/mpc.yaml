@@ -1,6 +1,6 @@
 # Model predictive control with heave preview (docs/optimal.md): horizon H steps of dt [s] (the
 # preview length, 5 s), r_u the weight on u_p^2 [m^2], preview perfect | predicted | none, the AR
-# predictor of `predicted` (docs/prediction.md), OSQP's tolerance eps and iteration cap.
+# predictor of `predicted` (docs/prediction.md), the tolerance eps (OSQP; DAQP: primal) and iteration cap.
 kind: mpc
 horizon: 50
 dt: 0.1
@@ -16,5 +16,5 @@ predictor:
   startup_refit_every: 5.0
 eps: 1.0e-6
 max_iter: 4000
-qp: batch    # batch: one block-diagonal QP for the runs | per_run: one QP per run (docs/optimal.md)
+qp: dense    # dense: each run exact (DAQP) | batch: one OSQP problem | per_run: OSQP per run (docs/optimal.md)
 latency_compensation: none   # none | predict: the heave predicted forward by sensor.latency_s (docs/robustness.md)
