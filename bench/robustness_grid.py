@@ -1,8 +1,9 @@
 """The robustness study's wall time (issue target: the whole default grid in <= 10 min on the 2-core CPU).
 
 Runs `ahc-evaluate --config-name robustness` (10 controllers x 16 perturbations, 4 seas x 3000 s, seed 6000)
-with the joblib launcher, then prints each controller's jobs: their number and summed time in `evaluate` (its
-`simulated in` line: the seas, the bound, the closed loop, the metrics; not Hydra's or the worker's start-up).
+with `n_jobs` workers of its joblib launcher, then prints each controller's jobs: their number and summed time
+in `evaluate` (its `simulated in` line: the seas, the bound, the closed loop, the metrics; not Hydra's or the
+workers' start-up).
 Needs the CPU to itself: about 9 minutes on both cores.
 
     .venv/bin/python bench/robustness_grid.py [n_jobs] [sweep_dir]   # default 2, a temporary folder
@@ -27,7 +28,7 @@ JOB_LINE = re.compile(r"simulated in ([0-9.]+) s; results: (.+)/metrics.csv")
 def main(n_jobs: int = 2, sweep_dir: str | None = None) -> None:
     out = Path(sweep_dir or tempfile.mkdtemp(prefix="ahc_grid_"))
     command = [str(Path(sys.executable).with_name("ahc-evaluate")), "--config-name", "robustness",
-               "hydra/launcher=joblib", f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out}"]
+               f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out}"]
     t0 = time.perf_counter()
     proc = subprocess.run(command, capture_output=True, text=True)
     wall = time.perf_counter() - t0

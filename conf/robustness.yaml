@@ -2,12 +2,15 @@
 # payload, the oil's bulk modulus, the swash time constant, the sensor's latency and scale, the drive's
 # latency, one at a time), on the same fresh histories, the bound solved on each plant (docs/robustness.md):
 #   ahc-evaluate --config-name robustness                        # runs/robustness/<date_time>/<job>/metrics.csv
-#   ahc-evaluate --config-name robustness hydra/launcher=joblib  # the jobs in parallel (hydra-joblib-launcher)
+#   ahc-evaluate --config-name robustness hydra/launcher=basic   # the jobs one after another in this process
 #   ahc-report runs/robustness/<date_time>                       # -> report/table_robustness.csv, figures
-# The laws and the MPC are designed on the nominal winch and told nothing of the perturbation.
+# The jobs run in parallel on every core (hydra-joblib-launcher; hydra.launcher.n_jobs=N for N workers): the whole
+# grid in 8.7 min on 2 cores (bench/robustness_grid.py). The laws and the MPC are designed on the nominal winch and
+# told nothing of the perturbation.
 defaults:
   - evaluate
   - perturbation: nominal
+  - override hydra/launcher: joblib
   - _self_
 
 seeds: [6000]       # never a training seed, nor the suite's

@@ -85,7 +85,7 @@ def test_the_robustness_study_puts_every_perturbation_in_one_table(tmp_path, cap
     root = tmp_path / "robustness"
     proc = run_app("evaluate", "--config-name", "robustness", "controller=pd,feedforward",
                    "perturbation=nominal,payload_5t,sensor_100ms", "waves.duration=300", "threads=1",
-                   "sea_state=rough", f"hydra.sweep.dir={root}")
+                   "sea_state=rough", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={root}")  # the joblib launcher
     assert proc.returncode == 0, proc.stderr
     results = pd.concat([pd.read_csv(p) for p in sorted(root.glob("*/metrics.csv"))]).set_index(
         ["controller", "perturbation"])
