@@ -81,6 +81,7 @@ agent:
   - 512
   actor_skip: true
   history: 1
+  history_inputs: all
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
@@ -129,8 +130,8 @@ train_seas:
     - 13.0
   weights: null
   heading_deg:
-  - 90.0
-  - 180.0
+  - 90
+  - 135
   slew_deg: null
   sampling: random
 train_plant:
@@ -139,6 +140,7 @@ imitation:
   kind: none
 polish:
   kind: gradient
+  loss: compensation
   iterations: 400
   lr: 0.0001
   envs: 32
