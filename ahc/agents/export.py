@@ -140,11 +140,16 @@ class OnnxPolicy(torch.nn.Module):
 RUNTIMES = ("torch", "onnx")
 
 
+def check_runtime(runtime: str) -> None:
+    """Refuse a runtime outside `RUNTIMES`, naming the key (``policy_runtime``)."""
+    if runtime not in RUNTIMES:
+        raise ValueError(f"policy_runtime must be one of {list(RUNTIMES)}, got {runtime!r}")
+
+
 def load_policy(folder: str | Path, runtime: str = "torch", threads: int = 1) -> tuple[torch.nn.Module, dict]:
     """(policy module, metadata) from a folder written by `export_policy`, the module policy.pt2's program or,
     with runtime ``onnx``, policy.onnx in onnxruntime on ``threads`` threads; clear errors if absent."""
-    if runtime not in RUNTIMES:
-        raise ValueError(f"policy_runtime must be one of {list(RUNTIMES)}, got {runtime!r}")
+    check_runtime(runtime)
     folder = resolve_policy_path(folder)
     for name in (PROGRAM if runtime == "torch" else ONNX, META):
         if not (folder / name).is_file():

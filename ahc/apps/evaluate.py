@@ -29,7 +29,7 @@ from ahc.config import (
     build, build_controller, build_disturbance, build_heave_model, build_mpc, build_noise, build_oracle, build_preview,
     build_scenario, build_sea_states, build_seeds, build_traces, build_winch, refuse_unknown, to_dict,
 )
-from ahc.agents.export import BUILTIN, RUNTIMES, load_policy
+from ahc.agents.export import BUILTIN, check_runtime, load_policy
 from ahc.envs.observation import ObservationLayout
 from ahc.evaluation.harness import (
     Exogenous, Rollout, check_stride, exogenous, metrics_table, psd_table, resample_record, run_actor, run_law,
@@ -108,8 +108,7 @@ def build_runner(node, winch: WinchParams, n_substeps: int, plant: WinchParams |
     (none | predict, `ahc.prediction.latency`) predicts the heave forward by the sensor's latency first (the
     MPC: its preview, that much further); its name then ends in ``+predict``. A policy runs as policy.pt2's
     program or, with policy_runtime ``onnx``, as policy.onnx in onnxruntime on ``threads`` threads."""
-    if policy_runtime not in RUNTIMES:
-        raise ValueError(f"policy_runtime must be one of {list(RUNTIMES)}, got {policy_runtime!r}")
+    check_runtime(policy_runtime)  # whatever the controller: a bad value is never ignored
     values = to_dict(node)
     plant = plant or winch
     compensation = values.pop("latency_compensation", "none")

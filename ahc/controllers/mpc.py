@@ -103,9 +103,9 @@ class ModelPredictiveController:
         if self.cfg.qp == "dense":  # u bounds as DAQP's simple bounds, then the rows of x_p
             # DAQP reads A and the bounds through pointers to these arrays: they live as long as the solvers,
             # and act() writes each step's q and bounds into them in place.
-            self._dense = P, np.ascontiguousarray(self._S_p), np.zeros((batch, h)), hi.reshape(batch, -1), \
+            A, f, upper, lower = np.ascontiguousarray(self._S_p), np.zeros((batch, h)), hi.reshape(batch, -1), \
                 lo.reshape(batch, -1)
-            P, A, f, upper, lower = self._dense
+            self._dense = P, A, f, upper, lower
             for b in range(batch):
                 solver = daqp.Model()
                 flag, _ = solver.setup(P, f[b], A, upper[b], lower[b])
