@@ -98,6 +98,20 @@ def test_each_history_frame_gets_the_same_feature_map():
     torch.testing.assert_close(single(obs[:, :8])[:, 6:], obs[:, 6:8])  # the drive's fractions are not scaled
 
 
+def test_the_frame_by_frame_features_are_the_map_the_export_folds_in():
+    """The networks apply the feature map frame by frame; the export folds input_matrix() (the block-diagonal map
+    over every frame, the unread inputs' rows zero, over the scale) into the first layer: the dense product to the
+    bit, for the older frames' unread channels and any leading batch dims, and the folded form to rounding."""
+    for layout in (ObservationLayout(drive=True, pressure=True, base=True, history=64),
+                   ObservationLayout(drive=True, base=True, history=4, history_inputs="heave")):
+        scale = ObservationScale((0.01, 0.02, 0.5, 0.4), layout, "error")
+        obs = 10 * torch.randn(3, 7, layout.width)
+        assert torch.equal(scale(obs), (obs @ scale.map) / scale.scale)
+        torch.testing.assert_close(scale(obs), obs @ scale.input_matrix(), rtol=1e-6, atol=1e-4)
+        if layout.unread:
+            assert torch.equal(scale(obs)[..., layout.unread], torch.zeros(3, 7, len(layout.unread)))
+
+
 def test_a_policy_with_history_is_refused_without_it(tmp_path):
     agent = make_agent(AgentConfig(), 10.0, 2, layout=ObservationLayout(drive=True, history=3))
     seas, seeds, z, zdot = _records(10.0)

@@ -132,12 +132,12 @@ def test_the_gradient_through_a_base_law_is_the_finite_differences():
                                                h=1e-7)
 
 
-@pytest.mark.parametrize("loss", ["log", "compensation"])
+@pytest.mark.parametrize("loss", ["log", "compensation", "power"])
 def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(loss):
     """Session 22's robust actor with its output halved (it compensates about half the heave) on the design model:
-    20 steps of the polish (either loss) bring its validation RMS error down by more than half, and the actor it
+    20 steps of the polish (any loss) bring its validation RMS error down by more than half, and the actor it
     ends with is the best validated one's by that loss (its errors re-run give the table's kept row: the mean log
-    relative squared error, or the mean relative RMS error)."""
+    relative squared error, the mean relative RMS error, or the mean of its square root, power 0.5)."""
     policy, _ = load_policy(ONE_FRAME)
     agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
     actor = agent.actor
@@ -156,7 +156,7 @@ def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(l
     assert val[val["kept"]].index[-1] == best  # each new best is kept; the last kept is the best
     with torch.no_grad():
         rel = torch.cat([episode_errors(actor, make_env(1_000_000 + i), 200, 50) for i in range(4)])
-    score = rel.log().mean() if loss == "log" else rel.sqrt().mean()
+    score = {"log": rel.log(), "compensation": rel.sqrt(), "power": rel.sqrt() ** 0.5}[loss].mean()
     assert float(score) == pytest.approx(val.loc[best, "validation_loss"], rel=1e-5)
     assert float(100 * (1 - rel.sqrt()).mean()) == pytest.approx(val.loc[best, "validation_mean_pct"], rel=1e-5)
     steps = table[table["stage"] == "step"]
@@ -165,10 +165,12 @@ def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(l
 
 @pytest.mark.parametrize("key, value, message", [
     ("kind", "adam", r"polish.kind must be one of \['none', 'gradient'\], got 'adam'"),
-    ("loss", "mse", r"polish.loss must be one of \['log', 'compensation'\], got 'mse'"),
+    ("loss", "mse", r"polish.loss must be one of \['log', 'compensation', 'power'\], got 'mse'"),
     ("iterations", 0, "polish.iterations must be an integer >= 1"),
     ("lr", -1e-4, "polish.lr must be a finite number > 0"),
     ("max_error", float("nan"), "polish.max_error must be a finite number > 0"),
+    ("power", 0.0, r"polish.power must be a number in \(0, 1\], got 0.0"),
+    ("power", float("nan"), r"polish.power must be a number in \(0, 1\], got nan"),
     ("settle_s", 30.0, r"polish.settle_s must be a number in \[0, polish.horizon_s = 30.0\) s"),
 ])
 def test_bad_polish_settings_are_refused_by_key(key, value, message):
@@ -197,6 +199,15 @@ def test_ahc_train_polishes_before_the_updates_and_validates_the_polished_actor(
     np.testing.assert_allclose(first, last)  # the actor did not move in the critic's warm-up: the polished one
     import json
     assert json.loads((out / "policy" / "policy.json").read_text())["polish"]["iterations"] == 2
+    alone = tmp_path / "alone"  # the same polish without the RL frames: its policy is the polished actor
+    proc = run_app("train", f"hydra.run.dir={alone}", *TINY, *POLISH, "train_plant=robust", "agent=ddpg_error",
+                   "agent.init_policy=builtin:ddpg", "train.total_frames=0")
+    assert proc.returncode == 0, proc.stderr
+    pd.testing.assert_frame_equal(pd.read_csv(alone / "polish.csv"), table)
+    only = pd.read_csv(alone / "validation.csv")
+    assert set(only["frames"]) == {0} and len(pd.read_csv(alone / "learning_curve.csv")) == 0
+    np.testing.assert_array_equal(only["compensation_pct"].to_numpy(), first)
+    assert (alone / "policy" / "policy.onnx").is_file() and (alone / "metrics.csv").is_file()
     framed = tmp_path / "framed"  # 3 frames of which the older carry the heave only, started from the one-frame
     proc = run_app("train", f"hydra.run.dir={framed}", *TINY, *POLISH, "train_plant=robust", "agent=ddpg_error",
                    "agent.init_policy=builtin:ddpg", "agent.actor_warmup=100000", "agent.history=3",

@@ -199,6 +199,8 @@ def test_training_behind_the_kalman_estimator_is_evaluated_behind_it(tmp_path):
     (["imitation=mpc", "imitation.teacher.dt=0.05"], "imitation.teacher.dt = 0.05 but this run's env.dt = 0.1"),
     (["imitation=mpc", "imitation.iterations=0"], "imitation.iterations must be an integer >= 1"),
     (["imitation=mpc", "agent=sac"], "imitation fits a deterministic actor"),
+    (["train.total_frames=0"], "train.total_frames = 0 trains nothing: it needs a starting policy"),
+    (["train.total_frames=-1"], "train.total_frames must be an integer >= 0, got -1"),
     (["agent.critic_plant=true"], "agent.critic_plant tells the critic each episode's drawn plant: it needs"),
     (["agent=td3", "agent.critic_plant=true", "train_plant=robust"], "is for agent.kind ddpg (TorchRL's TD3 loss"),
 ])

@@ -61,9 +61,18 @@ class ObservationScale(nn.Module):
         self.register_buffer("scale", full_scale)
         self.register_buffer("map", full_map)
         self.unread = list(layout.unread)
+        # forward applies the map frame by frame (the same block on every frame; the unread inputs masked out):
+        # the dense block-diagonal product costs history x more and is the same sum, its other terms exact zeros
+        keep = torch.ones(layout.width)
+        keep[self.unread] = 0.0
+        self.register_buffer("frame_map", frame, persistent=False)
+        self.register_buffer("keep", keep, persistent=False)
+        self.history = layout.history
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return (obs @ self.map) / self.scale
+        if self.unread:
+            obs = obs * self.keep
+        return (obs.unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2) / self.scale
 
     def input_matrix(self) -> torch.Tensor:
         """(n_obs, n_obs): features = obs @ input_matrix()."""

@@ -6,9 +6,11 @@ propagation through time: the env's dynamics are torch operations), and takes on
 episodes, scored from ``settle_s``, of ``loss``: ``log``, ln(e_rms^2 / z_rms^2), the log of each episode's relative
 squared error, so that a calm sea's millimetres weigh as a rough one's decimetres and the design model as much as a
 heavy payload; or ``compensation``, e_rms / z_rms = 1 - compensation % / 100, so that a point of compensation weighs
-alike in every episode (where the rope limit binds, the points to gain are many). An episode above ``max_error``
-relative RMS error (an unstable loop, whose gradient grows exponentially through time) is left out of the step; a
-step whose gradient is not finite is skipped; the gradient norm is clipped at ``clip``. Every ``validate_every``
+alike in every episode (where the rope limit binds, the points to gain are many); or ``power``, (e_rms / z_rms)^power
+with 0 < power <= 1, between the two (its gradient weighs an episode by (e_rms / z_rms)^(power - 1): power 1 is
+``compensation``, and towards 0 the weights approach ``log``'s). An episode above ``max_error`` relative RMS error
+(an unstable loop, whose gradient grows exponentially through time) is left out of the step; a step whose gradient
+is not finite is skipped; the gradient norm is clipped at ``clip``. Every ``validate_every``
 iterations the actor runs a fixed batch of ``envs`` x 4 episodes (their own seeds) without gradients, and the actor
 of the best such validation is kept. A first-order policy gradient of a differentiable simulator (analytic policy
 gradients, as in Freeman et al., "Brax", 2021); the actor sees only its observation (behind the env's
@@ -29,17 +31,18 @@ from torchrl.envs import EnvBase
 from ahc.config_keys import is_number
 
 POLISH_KINDS = ("none", "gradient")
-POLISH_LOSSES = ("log", "compensation")
+POLISH_LOSSES = ("log", "compensation", "power")
 #: Validation episodes, in batches of ``envs``, and the seed offset of their envs (training uses 0, 1, ...).
 VALIDATION_BATCHES, VALIDATION_SEED = 4, 1_000_000
 
 
 @dataclass(frozen=True)
 class PolishConfig:
-    """kind: none | gradient; loss: log | compensation (the module's docstring); iterations: Adam steps; lr: Adam's
-    learning rate; envs: episodes per step; horizon_s [s]: an episode's length; settle_s [s]: its start-up left out
-    of the score; max_error [-]: the relative RMS error above which an episode is left out of the step; clip: the
-    gradient norm's bound; validate_every: iterations between validations."""
+    """kind: none | gradient; loss: log | compensation | power (the module's docstring); power [-]: loss power's
+    exponent; iterations: Adam steps; lr: Adam's learning rate; envs: episodes per step; horizon_s [s]: an
+    episode's length; settle_s [s]: its start-up left out of the score; max_error [-]: the relative RMS error above
+    which an episode is left out of the step; clip: the gradient norm's bound; validate_every: iterations between
+    validations."""
 
     kind: str = "none"
     loss: str = "log"
@@ -51,6 +54,7 @@ class PolishConfig:
     max_error: float = 0.5
     clip: float = 1.0
     validate_every: int = 25
+    power: float = 0.5
 
     def __post_init__(self) -> None:
         if self.kind not in POLISH_KINDS:
@@ -65,6 +69,8 @@ class PolishConfig:
             v = getattr(self, key)
             if not (is_number(v) and math.isfinite(v) and v > 0):
                 raise ValueError(f"polish.{key} must be a finite number > 0, got {v!r}")
+        if not (is_number(self.power) and 0 < self.power <= 1):
+            raise ValueError(f"polish.power must be a number in (0, 1], got {self.power!r}")
         s = self.settle_s
         if not (is_number(s) and math.isfinite(s) and 0 <= s < self.horizon_s):
             raise ValueError(f"polish.settle_s must be a number in [0, polish.horizon_s = {self.horizon_s}) s, "
@@ -97,7 +103,8 @@ def polish_actor(actor: TensorDictSequential, make_env: Callable[[int], EnvBase]
     params = list(actor.parameters())
     optim = torch.optim.Adam(params, lr=cfg.lr)
     rows, best = [], (math.inf, copy.deepcopy(actor.state_dict()))
-    episode_loss = (lambda rel: rel.log().mean()) if cfg.loss == "log" else (lambda rel: rel.sqrt().mean())
+    episode_loss = {"log": lambda rel: rel.log().mean(), "compensation": lambda rel: rel.sqrt().mean(),
+                    "power": lambda rel: rel.pow(cfg.power / 2).mean()}[cfg.loss]
 
     def validate(iteration: int) -> None:
         nonlocal best

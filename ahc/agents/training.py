@@ -70,12 +70,12 @@ def observation_transforms(env_cfg: EnvConfig, history: int, base_law: LinearLaw
 @dataclass(frozen=True)
 class TrainConfig:
     """envs: winches stepped together; total_frames: transitions to collect (the paper: 150 episodes
-    x 3000); frames_per_batch: transitions per collector batch (all envs); init_random_frames:
-    uniform random actions first; utd_ratio: gradient updates per transition; pool_records,
-    pool_duration [s]: the training histories (the paper: one of 300 s); eval_every: transitions
-    between held-out evaluations; checkpoint_every: transitions between checkpoints; select_on: the
-    sea state whose held-out compensation (mean over its headings) selects the best policy, or ``all``
-    (the mean over every held-out run); sea_state: the training sea (``train_seas=fixed``);
+    x 3000; 0: none, the starting policy of imitation, polish or agent.init_policy is the run's);
+    frames_per_batch: transitions per collector batch (all envs); init_random_frames: uniform random actions
+    first; utd_ratio: gradient updates per transition; pool_records, pool_duration [s]: the training histories
+    (the paper: one of 300 s); eval_every: transitions between held-out evaluations; checkpoint_every: transitions
+    between checkpoints; select_on: the sea state whose held-out compensation (mean over its headings) selects
+    the best policy, or ``all`` (the mean over every held-out run); sea_state: the training sea (``train_seas=fixed``);
     pool_scale: [lo, hi], each training history's amplitude is multiplied by a factor drawn
     log-uniformly in it ([1, 1]: the sea as it is; > 1 reaches the rope-speed limit of a calmer sea)."""
 
@@ -98,12 +98,14 @@ class TrainConfig:
                 and 0 < lo_hi[0] <= lo_hi[1]):
             raise ValueError(f"train.pool_scale must be [lo, hi] with 0 < lo <= hi, got {self.pool_scale!r}")
         object.__setattr__(self, "pool_scale", (float(lo_hi[0]), float(lo_hi[1])))
-        for key in ("envs", "total_frames", "frames_per_batch", "pool_records", "eval_every", "checkpoint_every"):
+        for key in ("envs", "frames_per_batch", "pool_records", "eval_every", "checkpoint_every"):
             v = getattr(self, key)
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"train.{key} must be an integer >= 1, got {v!r}")
-        if not (isinstance(self.init_random_frames, int) and self.init_random_frames >= 0):
-            raise ValueError(f"train.init_random_frames must be an integer >= 0, got {self.init_random_frames!r}")
+        for key in ("total_frames", "init_random_frames"):
+            v = getattr(self, key)
+            if not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
+                raise ValueError(f"train.{key} must be an integer >= 0, got {v!r}")
         if self.frames_per_batch % self.envs:
             raise ValueError(
                 f"train.frames_per_batch ({self.frames_per_batch}) must be a multiple of train.envs ({self.envs})"
@@ -259,12 +261,21 @@ class Trainer:
         return score
 
     def run(self, meta: dict, progress: bool = True) -> RunState:
-        """Train to cfg.total_frames (or until SIGINT/SIGTERM, then checkpoint and stop)."""
+        """Train to cfg.total_frames (or until SIGINT/SIGTERM, then checkpoint and stop); 0: validate and export the
+        starting policy only."""
         if self.cfg.select_on != "all" and self.cfg.select_on not in self.validation.sea_states:
             raise ValueError(f"train.select_on = {self.cfg.select_on!r} is not an evaluated sea state "
                              f"{sorted(set(self.validation.sea_states))} or 'all'")
         self.checkpointer.restore()
         self.agent.updates = self.state.updates  # TD3's delayed actor updates keep their phase
+        if self.cfg.total_frames == 0:  # the starting policy is the run's policy: validated, exported, no updates
+            if not self.evaluate_start:
+                raise ValueError("train.total_frames = 0 trains nothing: it needs a starting policy (imitation, "
+                                 "polish, agent.base or agent.init_policy)")
+            self._evaluate_and_select(meta)
+            self._write_tables()
+            export_onnx(self.out / "policy")
+            return self.state
         remaining = self.cfg.total_frames - self.state.frames
         if remaining <= 0:
             return self.state

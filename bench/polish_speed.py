@@ -1,0 +1,101 @@
+"""Benchmark: seconds per step of the gradient polish (`ahc.agents.polish`) for actors of 1, 16 and 64 frames.
+
+    .venv/bin/python bench/polish_speed.py [--steps 10] [--threads 1] [--histories 1,16,64] [--profile]
+
+Each row is what ``ahc-train ... polish=gradient`` spends on one Adam step: ``polish.envs`` = 32 episodes of 30 s
+(300 steps of 0.1 s, 10 sub-steps each) from rest, forward with gradients through the env's torch kernel, the base
+law (``agent.base=lqi``) and TorchRL's ``CatFrames``, then the backward pass; and one no-gradient episode batch
+(a validation's quarter). The actor is ``ddpg_allsea``'s shape (256 x 256, a linear path, error features, the
+drive's signals and the load pressure) at a fresh initialisation; the pool is 8 histories of three wave components
+(the timing does not depend on the sea). ``--profile`` prints cProfile's 25 most expensive functions of the
+gradient steps. Last line: ``polish_s_per_step_h<H>=`` for each history.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import math
+import pstats
+import time
+
+import torch
+from torchrl.envs import Compose, TransformedEnv
+
+from ahc.agents.networks import make_actor
+from ahc.agents.polish import episode_errors
+from ahc.agents.training import observation_transforms
+from ahc.config import base_law_spec, build_controller
+from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
+from ahc.envs.observation import ObservationLayout
+from ahc.winch import WinchParams
+
+DT, ENVS, STEPS, SETTLE = 0.1, 32, 300, 100
+
+
+def wave_pool(records: int = 8, seconds: float = 400.0) -> RecordedHeave:
+    """Sums of three wave components (0.5-1.1 rad/s, 0.2-0.6 m), one phase set per record [m, m/s]."""
+    t = torch.arange(round(seconds / DT) + 1, dtype=torch.float64) * DT
+    w, a = torch.tensor([0.5, 0.8, 1.1], dtype=torch.float64), torch.tensor([0.6, 0.4, 0.2], dtype=torch.float64)
+    phase = 2 * math.pi * torch.rand(records, 3, 1, generator=torch.Generator().manual_seed(0), dtype=torch.float64)
+    arg = w[None, :, None] * t + phase
+    return RecordedHeave((a[None, :, None] * torch.cos(arg)).sum(1), (-(a * w)[None, :, None] * torch.sin(arg)).sum(1),
+                         DT)
+
+
+def setup(history: int):
+    """(actor, make_env(seed)) as ``ahc-train``'s polish builds them for ``ddpg_allsea``'s layout."""
+    env_cfg = EnvConfig(episode_steps=STEPS, observe_drive=True, observe_pressure=True, kernel="torch")
+    winch = WinchParams()
+    law = build_controller(base_law_spec("lqi", DT, env_cfg.u_max), winch)
+    layout = ObservationLayout(drive=True, pressure=True, base=True, history=history)
+    actor = make_actor(env_cfg.u_max, layout=layout, features="error", bias=False, out_init=1e-4, skip=True)
+    pool = wave_pool()
+
+    def make_env(seed: int):
+        env = HeaveCompensationEnv(pool, env_cfg, winch, batch_size=ENVS, seed=seed)
+        return TransformedEnv(env, Compose(*observation_transforms(env_cfg, history, law)))
+    return actor, make_env
+
+
+def seconds_per_step(history: int, steps: int, profile: bool) -> tuple[float, float]:
+    """(gradient step, no-gradient batch) wall seconds, each the mean over ``steps`` after one warm-up."""
+    actor, make_env = setup(history)
+    episode_errors(actor, make_env(0), STEPS, SETTLE).mean().backward()  # warm-up
+    profiler = cProfile.Profile() if profile else None
+    start = time.perf_counter()
+    if profiler:
+        profiler.enable()
+    for i in range(steps):
+        actor.zero_grad(set_to_none=True)
+        episode_errors(actor, make_env(i + 1), STEPS, SETTLE).sqrt().mean().backward()
+    if profiler:
+        profiler.disable()
+        pstats.Stats(profiler).sort_stats("tottime").print_stats(25)
+    grad = (time.perf_counter() - start) / steps
+    start = time.perf_counter()
+    with torch.no_grad():
+        for i in range(steps):
+            episode_errors(actor, make_env(1000 + i), STEPS, SETTLE)
+    return grad, (time.perf_counter() - start) / steps
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--steps", type=int, default=10)
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--histories", default="1,16,64")
+    parser.add_argument("--profile", action="store_true")
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    results = {}
+    for history in (int(h) for h in args.histories.split(",")):
+        grad, plain = seconds_per_step(history, args.steps, args.profile)
+        results[history] = grad
+        print(f"history {history:3d}: {grad:.3f} s per gradient step, {plain:.3f} s per no-gradient batch "
+              f"({ENVS} episodes of {STEPS * DT:g} s, {args.threads} thread(s))", flush=True)
+    print(" ".join(f"polish_s_per_step_h{h}={s:.3f}" for h, s in results.items()))
+
+
+if __name__ == "__main__":
+    main()
