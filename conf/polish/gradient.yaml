@@ -3,7 +3,8 @@
 # horizon_s from rest, scored from settle_s, each on its own training window and drawn plant (loss: log, the log
 # relative squared error ln(e_rms^2 / z_rms^2); compensation, e_rms / z_rms = 1 - compensation % / 100; power,
 # (e_rms / z_rms)^power, between the two); an episode above max_error relative RMS error (an unstable loop) is
-# left out of the step; the gradient's norm clipped at clip; the actor of the best validation (every validate_every iterations, a fixed batch of 4 x envs episodes) kept.
+# left out of the step; the gradient's norm clipped at clip; the actor of the best validation (every
+# validate_every iterations, a fixed batch of 4 x envs episodes) kept.
 kind: gradient
 loss: log
 iterations: 600
