@@ -239,6 +239,12 @@ class Trainer:
                     acc[:] = [0.0, 0.0, 0.0, 0]
         return rows
 
+    def _write_results(self) -> None:
+        """The tables and, once a policy was selected, its policy.onnx (written once, at the end of the run)."""
+        self._write_tables()
+        if (self.out / "policy" / PROGRAM).is_file():
+            export_onnx(self.out / "policy")
+
     def _write_tables(self) -> None:
         curve = pd.DataFrame(self.state.curve, columns=["episode", "frames", "reward", "compensation_pct", "steps"])
         curve["reward_mean30"] = curve["reward"].rolling(30, min_periods=1).mean()
@@ -273,8 +279,7 @@ class Trainer:
                 raise ValueError("train.total_frames = 0 trains nothing: it needs a starting policy (imitation, "
                                  "polish, agent.base or agent.init_policy)")
             self._evaluate_and_select(meta)
-            self._write_tables()
-            export_onnx(self.out / "policy")
+            self._write_results()
             return self.state
         remaining = self.cfg.total_frames - self.state.frames
         if remaining <= 0:
@@ -327,9 +332,7 @@ class Trainer:
                     if stop.requested:
                         break
             self.checkpointer.save(self.state.frames, force=True)
-            self._write_tables()
-            if (self.out / "policy" / PROGRAM).is_file():
-                export_onnx(self.out / "policy")
+            self._write_results()
         finally:
             collector.shutdown()
             if bar is not None:
