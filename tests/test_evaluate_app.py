@@ -171,8 +171,8 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
 
 
 def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_in_beam_seas(tmp_path):
-    # docs/training.md ("A residual on the LQI, polished through the env"): on these 400 s beam seas (seed 0)
-    # ddpg_allsea gives 99.85 / 87.52 / 66.36 / 57.01 %, the LQI (at 100 Hz) 99.62 / 86.96 / 65.35 / 55.74 %, the PD
+    # docs/training.md ("One stage at 64 frames, then the power loss"): on these 400 s beam seas (seed 0)
+    # ddpg_allsea gives 99.82 / 88.14 / 67.11 / 58.27 %, the LQI (at 100 Hz) 99.62 / 86.96 / 65.35 / 55.74 %, the PD
     # 87.60 / 79.84 / 58.71 / 49.54 %
     pct = {}
     for name in ("pd", "lqi", "ddpg_allsea"):

@@ -80,15 +80,16 @@ agent:
   - 256
   - 256
   actor_skip: true
-  history: 16
+  history: 64
+  history_inputs: all
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
   alpha_init: 1.0
   alpha_lr: 0.0003
   base: lqi
-  actor_warmup: 10000
-  init_policy: runs/s23/lqi_res_h16_beam/policy
+  actor_warmup: 0
+  init_policy: null
   critic_plant: false
 noise:
   kind: none
@@ -133,14 +134,15 @@ imitation:
 polish:
   kind: gradient
   loss: compensation
-  iterations: 500
-  lr: 5.0e-05
+  iterations: 600
+  lr: 0.0002
   envs: 32
   horizon_s: 30.0
   settle_s: 10.0
   max_error: 100
   clip: 1.0
   validate_every: 25
+  power: 0.5
 logger:
   kind: csv
   exp_name: logs
@@ -155,7 +157,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 800
+  total_frames: 0
   frames_per_batch: 800
   init_random_frames: 0
   utd_ratio: 1.0
@@ -164,7 +166,7 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 800
+  eval_every: 20000
   checkpoint_every: 20000
   select_on: all
 validation:
