@@ -171,9 +171,9 @@ def test_the_shipped_robust_policy_holds_a_heavy_payload_and_a_late_drive_where_
 
 
 def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_in_beam_seas(tmp_path):
-    # docs/training.md ("One stage at 64 frames, then the power loss"): on these 400 s beam seas (seed 0)
-    # ddpg_allsea gives 99.82 / 88.14 / 67.11 / 58.27 %, the LQI (at 100 Hz) 99.62 / 86.96 / 65.35 / 55.74 %, the PD
-    # 87.60 / 79.84 / 58.71 / 49.54 %
+    # docs/training.md ("Folding a fixed predictor into td3_preview"): on these 400 s beam seas (seed 0) ddpg_allsea
+    # gives 99.73 / 89.80 / 71.39 / 63.27 %, the LQI (at 100 Hz) 99.62 / 86.96 / 65.35 / 55.74 %, the PD 87.60 / 79.84
+    # / 58.71 / 49.54 %
     pct = {}
     for name in ("pd", "lqi", "ddpg_allsea"):
         proc, out = _run(tmp_path, f"controller={name}", "ship.heading_deg=90", "traces=false", name=name)
@@ -181,6 +181,7 @@ def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_i
         pct[name] = pd.read_csv(out / "metrics.csv").set_index("sea_state")["compensation_pct"]
     assert (pct["ddpg_allsea"] > pct["pd"] + 5).all()
     assert (pct["ddpg_allsea"] > pct["lqi"]).all()
+    assert (pct["ddpg_allsea"].drop("slight") > pct["lqi"].drop("slight") + 2).all()  # where the rope limit binds
     # policy.onnx in onnxruntime, the deployment's function (its actions agree with the .pt2's to 3e-5): the same
     # closed loop to a thousandth of a point
     proc, out = _run(tmp_path, "controller=ddpg_allsea", "ship.heading_deg=90", "traces=false", "policy_runtime=onnx",

@@ -55,14 +55,14 @@ env:
   reward: paper
   reward_scale: 0.05
   observe_drive: true
-  observe_pressure: true
+  observe_pressure: false
 agent:
-  kind: ddpg
+  kind: td3
   critic: paper
   actor_lr: 0.001
   critic_lr: 0.002
   tau: 0.005
-  gamma: 0.95
+  gamma: 0.998
   batch_size: 128
   buffer_size: 50000
   ou_theta: 0.15
@@ -74,11 +74,11 @@ agent:
   - 1
   - 1
   - 1
-  actor_bias: false
-  actor_out_init: 0.0001
+  actor_bias: true
+  actor_out_init: null
   actor_hidden:
-  - 256
-  - 256
+  - 512
+  - 512
   actor_skip: true
   history: 64
   history_inputs: all
@@ -87,9 +87,9 @@ agent:
   policy_delay: 2
   alpha_init: 1.0
   alpha_lr: 0.0003
-  base: lqi
+  base: null
   actor_warmup: 0
-  init_policy: runs/s27/ship_stage1/policy
+  init_policy: runs/s28/fold_rate_hold/policy
   critic_plant: false
 noise:
   kind: none
@@ -134,11 +134,11 @@ imitation:
 polish:
   kind: gradient
   loss: power
-  iterations: 300
+  iterations: 200
   lr: 3.0e-05
   envs: 32
   horizon_s: 30.0
-  settle_s: 10.0
+  settle_s: 5
   max_error: 100
   clip: 1.0
   validate_every: 25
