@@ -15,6 +15,7 @@ from tensordict import TensorDict
 from ahc.agents import AgentConfig, make_agent
 from ahc.agents.export import META, ONNX, ONNX_OPSET, PROGRAM, builtin_policies, export_onnx, export_policy
 from ahc.agents.export import resolve_policy_path
+from ahc.agents.networks import DeterministicPolicy
 from ahc.envs.observation import ObservationLayout
 from ahc.prediction.preview import PreviewConfig
 
@@ -41,15 +42,28 @@ def _check_against_program(folder: Path) -> float:
     assert [(i.name, i.shape) for i in session.get_inputs()] == [("observation", ["batch", n_obs])]
     assert [(o.name, o.shape) for o in session.get_outputs()] == [("action", ["batch", 1])]
     module = torch.export.load(folder / PROGRAM).module()
-    rng, worst = np.random.default_rng(0), 0.0
+    exact = _float64_policy(module, meta)
+    rng, worst, rounding = np.random.default_rng(0), 0.0, 0.0
     for batch in BATCHES:
         obs = (rng.standard_normal((batch, n_obs)) * [0.5, 0.5, 2.0, 1.0, *[2.0] * (n_obs - 4)]).astype(np.float32)
         got = session.run(["action"], {"observation": obs})[0]
         expected = module(torch.from_numpy(obs)).numpy()
         assert got.shape == expected.shape == (batch, 1) and got.dtype == np.float32
         worst = max(worst, float(np.abs(got - expected).max()))
-    assert worst <= ATOL
+        rounding = max(rounding, float(np.abs(expected - exact(torch.from_numpy(obs).double()).numpy()).max()))
+    # the two float32 programs agree as well as the .pt2 agrees with the same weights in float64: a folded
+    # predictor's large, cancelling weights (ddpg_allsea) leave ~1e-4 of float32 rounding on u_p
+    assert worst <= max(ATOL, 2 * rounding)
     return worst
+
+
+def _float64_policy(module: torch.nn.Module, meta: dict) -> DeterministicPolicy:
+    """The exported program's weights (w0, b0, ..., skip) as a float64 `DeterministicPolicy`."""
+    buffers = {k: v.double() for k, v in module.named_buffers()}
+    layers = sum(1 for k in buffers if k[0] == "w" and k[1:].isdigit())
+    return DeterministicPolicy([buffers[f"w{i}"].T for i in range(layers)], [buffers[f"b{i}"] for i in range(layers)],
+                               meta["u_max"], residual=meta.get("base") is not None,
+                               skip=buffers["skip"].T if "skip" in buffers else None).double()
 
 
 @pytest.mark.parametrize("name", builtin_policies())

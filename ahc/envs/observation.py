@@ -1,7 +1,7 @@
 """What a policy observes: the layout of its input vector.
 
-One frame at t_k is ``[z_w - r, zdot_w - rdot, z_winch, zdot_winch]`` (eq. 24, the MRU's heave and
-the winch's rope measurements) [m, m/s], then the heave preview's P samples [m] (if any), then the
+One frame at t_k is ``[z_w - r, zdot_w - rdot, z_winch, zdot_winch]`` (eq. 24: the winch's rope, then the MRU's
+heave at the winch) [m, m/s], then the heave preview's P samples [m] (if any), then the
 drive's own two signals (if ``drive``): the swash angle against its bound, sat(x_p) / x_p_max [-], and
 the rope speed against its limit, zdot_w / v_max [-] (v_max = `WinchParams.max_rope_speed`, 1.125 m/s
 for Table 2), then (if ``pressure``) the load pressure against the design model's holding pressure,
@@ -10,10 +10,10 @@ Table 2's 1 t; another payload holds at m / m_design - 1), then (if ``base``) th
 classical law a residual policy corrects, u_base / u_max [-] (`ahc.envs.base_law`). A policy with
 ``history`` H > 1 sees the last H frames side by side, oldest first, newest (t_k) last, as TorchRL's
 ``CatFrames`` stacks them; before H frames exist the first one is repeated (``CatFrames``' padding "same").
-With ``history_inputs`` ``heave`` the older frames reach the networks only through their first two channels, the
-MRU's heave and rate (the networks' weights on every other channel of an older frame are zero: the input vector is
-the same, what the policy reads of it is not): the memory is then a filter of the ship's motion, outside the loop,
-and adds no feedback path through the winch's or the drive's past.
+With ``history_inputs`` ``heave`` the older frames reach the networks only through their first two channels (the
+networks' weights on every other channel of an older frame are zero: the input vector is the same, what the policy
+reads of it is not). Those are the rope's z_w - r and zdot_w - rdot, not the MRU's heave and rate (channels 2 and
+3) that the name says: a memory of the rope's motion, inside the loop (docs/environment.md, "Correction").
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ MEASUREMENTS = 4
 DRIVE_CHANNELS = 2
 PRESSURE_CHANNELS = 1
 BASE_CHANNELS = 1
-#: What the older history frames carry to the networks: every channel, or the MRU's heave and rate only.
+#: What the older history frames carry to the networks: every channel, or their first two only (`heave`: the rope's).
 HISTORY_INPUTS = ("all", "heave")
 HEAVE_CHANNELS = 2
 
@@ -79,7 +79,8 @@ load pressure's channel; base: the base law's command as the frame's last channe
 
     @property
     def older_heave(self) -> list[int]:
-        """Indices of the older frames' heave and rate (every frame but the newest)."""
+        """Indices of the older frames' first two channels (every frame but the newest), those ``history_inputs``
+        heave keeps: the rope's z_w - r and zdot_w - rdot (see the module's docstring)."""
         return [h * self.frame + c for h in range(self.history - 1) for c in range(HEAVE_CHANNELS)]
 
     @property
