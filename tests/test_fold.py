@@ -131,6 +131,7 @@ def test_ahc_fold_folds_td3_preview_into_a_history_policy():
     ("fit.duration=-1", "fit.duration must be a finite number > 0 s"),
     ("fit.ridge=2", r"fit.ridge must be a number in \(0, 1\]"),
     ("fit.hold=maybe", "fit.hold must be true or false, got 'maybe'"),
+    ("check.seed=4242", r"check.seed must differ from fit.seed \(4242\)"),
     ("policy=builtin:ddpg", "observes no heave preview: there is nothing to fold"),
     ("waves.dt=0.05", r"waves.dt = 0.05 s but the policy 'builtin:td3_preview' runs at dt = 0.1 s"),
 ])

@@ -58,7 +58,7 @@ def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, 
         return out
 
     buffers = dict(policy.named_buffers())
-    layers = sum(1 for name in buffers if name[0] == "w" and name[1:].isdigit())
+    layers = sum(1 for key in buffers if key[0] == "w" and key[1:].isdigit())
     weights = [fold(buffers["w0"]).T, *(buffers[f"w{i}"].double().T for i in range(1, layers))]
     skip = fold(buffers["skip"]).T.float() if "skip" in buffers else None
     out = DeterministicPolicy([w.float() for w in weights], [buffers[f"b{i}"].float() for i in range(layers)],
@@ -67,5 +67,5 @@ def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, 
     entries.pop("onnx", None)
     entries["fold"] = {"lags": lags, "inputs": ["heave", "rate"][:1 + rate], "replaced_preview": meta.get("preview")}
     entries["preview"] = {**(meta.get("preview") or {}), "steps": 0}
-    entries["observation"] = {**dataclasses.asdict(folded), "width": folded.width}
+    entries["observation"] = folded.to_dict()
     return out, entries

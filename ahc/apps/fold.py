@@ -81,9 +81,11 @@ def fold(cfg: DictConfig) -> tuple[torch.nn.Module, dict, pd.DataFrame, pd.DataF
     for key, value in flags.items():
         if not isinstance(value, bool):
             raise ValueError(f"fit.{key} must be true or false, got {value!r}")
-    fit_z, fit_v, fit_rows = _histories(cfg, _count(cfg.fit, "fit.records"), _count(cfg.fit, "fit.seed", 0), "fit")
-    check_z, check_v, check_rows = _histories(cfg, _count(cfg.check, "check.records"),
-                                              _count(cfg.check, "check.seed", 0), "check")
+    seeds = _count(cfg.fit, "fit.seed", 0), _count(cfg.check, "check.seed", 0)
+    if seeds[0] == seeds[1]:
+        raise ValueError(f"check.seed must differ from fit.seed ({seeds[0]}): the check histories would be the fit's")
+    fit_z, fit_v, fit_rows = _histories(cfg, _count(cfg.fit, "fit.records"), seeds[0], "fit")
+    check_z, check_v, check_rows = _histories(cfg, _count(cfg.check, "check.records"), seeds[1], "check")
     rate = flags["rate"]
     coefficients = fit_fixed_predictor(fit_z, lags, horizons, ridge, hold=flags["hold"], rate=fit_v if rate else None)
     folded, entries = fold_preview(policy, meta, coefficients, rate=rate, name="policy")
