@@ -1,6 +1,6 @@
 # ahc-fold: a preview policy's preview replaced by one fixed linear heave predictor from its last `history`
 # frames, folded into its first layer (docs/training.md, "Folding a fixed predictor into td3_preview"): a policy
-# that observes history and no preview. Writes <run>/policy/, predictor.csv (the coefficients per lag and
+# that observes history and no preview. Writes <run>/policy/, predictor.csv (the coefficients per input, lag and
 # horizon), prediction_error.csv (the predictor's normalised RMS error on the fit and check histories),
 # histories.csv (their draws), config.yaml and run.json.
 defaults:
