@@ -15,7 +15,7 @@ from tensordict import TensorDict
 from ahc.agents import AgentConfig, make_agent
 from ahc.agents.export import META, ONNX, ONNX_OPSET, PROGRAM, builtin_policies, export_onnx, export_policy
 from ahc.agents.export import resolve_policy_path
-from ahc.agents.networks import DeterministicPolicy
+from ahc.agents.networks import DeterministicPolicy, with_first_layer
 from ahc.envs.observation import ObservationLayout
 from ahc.prediction.preview import PreviewConfig
 
@@ -59,11 +59,7 @@ def _check_against_program(folder: Path) -> float:
 
 def _float64_policy(module: torch.nn.Module, meta: dict) -> DeterministicPolicy:
     """The exported program's weights (w0, b0, ..., skip) as a float64 `DeterministicPolicy`."""
-    buffers = {k: v.double() for k, v in module.named_buffers()}
-    layers = sum(1 for k in buffers if k[0] == "w" and k[1:].isdigit())
-    return DeterministicPolicy([buffers[f"w{i}"].T for i in range(layers)], [buffers[f"b{i}"] for i in range(layers)],
-                               meta["u_max"], residual=meta.get("base") is not None,
-                               skip=buffers["skip"].T if "skip" in buffers else None).double()
+    return with_first_layer(module, lambda w: w, meta["u_max"], residual=meta.get("base") is not None).double()
 
 
 @pytest.mark.parametrize("name", builtin_policies())

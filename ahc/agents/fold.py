@@ -17,7 +17,7 @@ import dataclasses
 import numpy as np
 import torch
 
-from ahc.agents.networks import DeterministicPolicy
+from ahc.agents.networks import DeterministicPolicy, with_first_layer
 from ahc.envs.observation import HEAVE_CHANNELS, MEASUREMENTS, ObservationLayout
 
 #: The heave channel of a frame, z_winch [m] (`ahc.envs.observation`), then its rate's: the predictor's inputs.
@@ -57,12 +57,7 @@ def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, 
         out[inputs] += coefficients @ w[preview]
         return out
 
-    buffers = dict(policy.named_buffers())
-    layers = sum(1 for key in buffers if key[0] == "w" and key[1:].isdigit())
-    weights = [fold(buffers["w0"]).T, *(buffers[f"w{i}"].double().T for i in range(1, layers))]
-    skip = fold(buffers["skip"]).T.float() if "skip" in buffers else None
-    out = DeterministicPolicy([w.float() for w in weights], [buffers[f"b{i}"].float() for i in range(layers)],
-                              meta["u_max"], residual=layout.base, skip=skip)
+    out = with_first_layer(policy, fold, meta["u_max"], residual=layout.base)
     entries = copy.deepcopy(meta)
     entries.pop("onnx", None)
     entries["fold"] = {"lags": lags, "inputs": ["heave", "rate"][:1 + rate], "replaced_preview": meta.get("preview")}

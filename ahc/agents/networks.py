@@ -11,7 +11,7 @@ paper_code`` gives the paper's code's 32/32 and 32 branches, then 256/256.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import torch
 from tensordict.nn import InteractionType, TensorDictModule, TensorDictSequential
@@ -253,16 +253,24 @@ class DeterministicPolicy(nn.Module):
         return u
 
 
-def with_older_inputs(policy: nn.Module, n: int, u_max: float, residual: bool = False) -> DeterministicPolicy:
-    """``policy`` (an exported `DeterministicPolicy`: its buffers w0, b0, ..., skip) as the same function of an
-    observation ``n`` inputs wider at its start (older history frames, which `CatFrames` puts first), those inputs
-    at zero weight: how a policy of fewer frames starts one of more."""
+def with_first_layer(policy: nn.Module, first: Callable[[torch.Tensor], torch.Tensor], u_max: float,
+                     residual: bool = False) -> DeterministicPolicy:
+    """``policy`` (an exported `DeterministicPolicy`: its buffers w0, b0, ..., skip) with the weights on its input,
+    the first layer's and the linear path's (n_obs, out), replaced by ``first`` of them (cast back to their dtype);
+    the other layers as they are. An identity ``first`` copies the policy."""
     buffers = dict(policy.named_buffers())
     layers = sum(1 for name in buffers if name[0] == "w" and name[1:].isdigit())
-    pad = lambda w: torch.cat([w.new_zeros(n, w.shape[1]), w])  # noqa: E731  (n_obs, out) -> (n + n_obs, out)
-    weights = [pad(buffers["w0"]).T, *(buffers[f"w{i}"].T for i in range(1, layers))]
+    mapped = lambda w: first(w).to(w.dtype)  # noqa: E731
+    weights = [mapped(buffers["w0"]).T, *(buffers[f"w{i}"].T for i in range(1, layers))]
     return DeterministicPolicy(weights, [buffers[f"b{i}"] for i in range(layers)], u_max, residual=residual,
-                               skip=pad(buffers["skip"]).T if "skip" in buffers else None)
+                               skip=mapped(buffers["skip"]).T if "skip" in buffers else None)
+
+
+def with_older_inputs(policy: nn.Module, n: int, u_max: float, residual: bool = False) -> DeterministicPolicy:
+    """``policy`` (an exported `DeterministicPolicy`) as the same function of an observation ``n`` inputs wider at
+    its start (older history frames, which `CatFrames` puts first), those inputs at zero weight: how a policy of
+    fewer frames starts one of more."""
+    return with_first_layer(policy, lambda w: torch.cat([w.new_zeros(n, w.shape[1]), w]), u_max, residual)
 
 
 @torch.no_grad()

@@ -43,9 +43,9 @@ def _count(node, key: str, low: int = 1) -> int:
     return v
 
 
-def _histories(cfg: DictConfig, records: int, seed: int, key: str) -> tuple[np.ndarray, np.ndarray, pd.DataFrame]:
-    """(records, K) synthetic heave [m] and its rate [m/s] at waves.dt, drawn as ahc-train's pool, and its table."""
-    fit = to_dict(cfg.fit)
+def _history_source(cfg: DictConfig, fit: dict):
+    """``draw(records, seed, key)`` -> (records, K) synthetic heave [m] and its rate [m/s] at waves.dt, drawn as
+    ahc-train's pool (the ``train_seas`` group), and their table; the seas and ship built once."""
     duration = fit.get("duration")
     if not (is_number(duration) and math.isfinite(duration) and duration > 0):
         raise ValueError(f"fit.duration must be a finite number > 0 s, got {duration!r}")
@@ -54,10 +54,15 @@ def _histories(cfg: DictConfig, records: int, seed: int, key: str) -> tuple[np.n
         raise ValueError(f"fit.sea_state must be one of {sorted(seas)}, got {fit.get('sea_state')!r}")
     template = build_heave_model(seas[fit["sea_state"]], cfg.ship, cfg.waves)
     train_seas = build_training_seas(cfg.get("train_seas"), seas, template.heading_deg)
-    pool_cfg = TrainConfig(sea_state=fit["sea_state"], pool_records=records, pool_duration=float(duration))
-    pool, table = training_pool(train_seas, seas, template, pool_cfg, float(cfg.waves.dt), seed, PreviewConfig(),
-                                build_winch(cfg.winch).max_rope_speed)
-    return pool.record_z.double().numpy(), pool.record_zdot.double().numpy(), table.assign(set=key)
+    rope_limit = build_winch(cfg.winch).max_rope_speed
+
+    def draw(records: int, seed: int, key: str) -> tuple[np.ndarray, np.ndarray, pd.DataFrame]:
+        pool_cfg = TrainConfig(sea_state=fit["sea_state"], pool_records=records, pool_duration=float(duration))
+        pool, table = training_pool(train_seas, seas, template, pool_cfg, float(cfg.waves.dt), seed, PreviewConfig(),
+                                    rope_limit)
+        return pool.record_z.double().numpy(), pool.record_zdot.double().numpy(), table.assign(set=key)
+
+    return draw
 
 
 def fold(cfg: DictConfig) -> tuple[torch.nn.Module, dict, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
@@ -74,22 +79,24 @@ def fold(cfg: DictConfig) -> tuple[torch.nn.Module, dict, pd.DataFrame, pd.DataF
     if not steps:
         raise ValueError(f"policy = {path!r} observes no heave preview: there is nothing to fold")
     horizons = stride * np.arange(1, steps + 1)
-    ridge = to_dict(cfg.fit).get("ridge")
+    fit = to_dict(cfg.fit)
+    ridge = fit.get("ridge")
     if not (is_number(ridge) and math.isfinite(ridge) and 0 < ridge <= 1):
         raise ValueError(f"fit.ridge must be a number in (0, 1], got {ridge!r}")
-    flags = {key: to_dict(cfg.fit).get(key) for key in ("hold", "rate")}
+    flags = {key: fit.get(key) for key in ("hold", "rate")}
     for key, value in flags.items():
         if not isinstance(value, bool):
             raise ValueError(f"fit.{key} must be true or false, got {value!r}")
     seeds = _count(cfg.fit, "fit.seed", 0), _count(cfg.check, "check.seed", 0)
     if seeds[0] == seeds[1]:
         raise ValueError(f"check.seed must differ from fit.seed ({seeds[0]}): the check histories would be the fit's")
-    fit_z, fit_v, fit_rows = _histories(cfg, _count(cfg.fit, "fit.records"), seeds[0], "fit")
-    check_z, check_v, check_rows = _histories(cfg, _count(cfg.check, "check.records"), seeds[1], "check")
+    draw = _history_source(cfg, fit)
+    fit_z, fit_v, fit_rows = draw(_count(cfg.fit, "fit.records"), seeds[0], "fit")
+    check_z, check_v, check_rows = draw(_count(cfg.check, "check.records"), seeds[1], "check")
     rate = flags["rate"]
     coefficients = fit_fixed_predictor(fit_z, lags, horizons, ridge, hold=flags["hold"], rate=fit_v if rate else None)
     folded, entries = fold_preview(policy, meta, coefficients, rate=rate, name="policy")
-    entries["fold"].update(policy=path, fit={**to_dict(cfg.fit), "train_seas": to_dict(cfg.get("train_seas"))})
+    entries["fold"].update(policy=path, fit={**fit, "train_seas": to_dict(cfg.get("train_seas"))})
     errors = pd.concat([pd.DataFrame({"set": key, "horizon_s": horizons * dt, "nrmse": fixed_prediction_error(
         z, coefficients, horizons, start=lags, rate=v if rate else None)})
         for key, z, v in (("fit", fit_z, fit_v), ("check", check_z, check_v))], ignore_index=True)
