@@ -103,7 +103,8 @@ def test_the_frame_by_frame_features_are_the_map_the_export_folds_in():
     over every frame, the unread inputs' rows zero, over the scale) into the first layer: the dense product to the
     bit, for the older frames' unread channels and any leading batch dims, and the folded form to rounding."""
     for layout in (ObservationLayout(drive=True, pressure=True, base=True, history=64),
-                   ObservationLayout(drive=True, base=True, history=4, history_inputs="heave")):
+                   ObservationLayout(drive=True, base=True, history=4, history_inputs="heave"),
+                   ObservationLayout(drive=True, base=True, history=4, history_inputs="rope")):
         scale = ObservationScale((0.01, 0.02, 0.5, 0.4), layout, "error")
         obs = 10 * torch.randn(3, 7, layout.width)
         assert torch.equal(scale(obs), (obs @ scale.map) / scale.scale)
@@ -138,9 +139,10 @@ def test_a_bad_history_setting_is_refused_by_name():
         history_transform(0)
     with pytest.raises(ValueError, match="env.observe_drive must be true or false, got 'yes'"):
         EnvConfig(observe_drive="yes")
-    with pytest.raises(ValueError, match=r"agent.history_inputs must be one of \['all', 'heave'\], got 'drive'"):
+    with pytest.raises(ValueError,
+                       match=r"agent.history_inputs must be one of \['all', 'heave', 'rope'\], got 'drive'"):
         AgentConfig(history_inputs="drive")
-    with pytest.raises(ValueError, match=r"observation history_inputs must be one of \['all', 'heave'\]"):
+    with pytest.raises(ValueError, match=r"observation history_inputs must be one of \['all', 'heave', 'rope'\]"):
         ObservationLayout.from_meta({"observation": {"preview": 0, "drive": True, "history": 4,
                                                      "history_inputs": "pressure"}})
 

@@ -302,30 +302,36 @@ def test_a_one_frame_policy_starts_an_actor_of_more_frames_as_itself():
     assert float(widened.w0[: 3 * layout.frame].abs().max()) == 0.0 and widened.w0.shape[0] == layout.width
 
 
-def test_a_heave_history_reads_only_the_older_frames_heave_and_rate():
-    """agent.history_inputs=heave: with random weights, changing every channel of the 3 older frames but the heave
-    and its rate leaves the actor's command before its tanh (and its exported snapshot's command) unchanged, and
-    changing an older frame's heave changes it; the snapshot's first layer and linear path are zero on the unread
-    inputs, the snapshot started again as an actor gives its command, and a policy that reads them is refused."""
+@pytest.mark.parametrize("inputs, kept", [("heave", (2, 3)), ("rope", (0, 1))])
+def test_a_heave_or_rope_history_reads_only_those_two_channels_of_the_older_frames(inputs, kept):
+    """agent.history_inputs=heave (rope): with random weights, changing every channel of the 3 older frames but
+    the MRU's heave and rate, channels 2 and 3 of a frame (the rope's z_w - r and its rate, channels 0 and 1),
+    leaves the actor's command before its tanh (and its exported snapshot's command) unchanged, and changing
+    either kept channel of the oldest frame changes it; the snapshot's first layer and linear path are zero on the
+    unread inputs, the snapshot started again as an actor gives its command, and a policy that reads them is
+    refused."""
     from ahc.agents.networks import load_actor_weights, make_actor
 
-    layout = ObservationLayout(drive=True, pressure=True, history=4, history_inputs="heave")
+    layout = ObservationLayout(drive=True, pressure=True, history=4, history_inputs=inputs)
+    assert layout.unread == [h * 7 + c for h in range(3) for c in range(7) if c not in kept]
     actor = make_actor(10.0, (0.01, 0.01, 0.5, 0.5), hidden=(32, 32), layout=layout, features="error", skip=True)
     g = torch.Generator().manual_seed(4)
     with torch.no_grad():
         for p in actor.parameters():
             p.copy_(torch.randn(p.shape, generator=g) * 0.3)
     obs = torch.randn(64, layout.width, generator=g) * torch.tensor([0.02, 0.02, 0.5, 0.5, 0.3, 0.3, 0.1] * 4)
-    other, heave = obs.clone(), obs.clone()
+    other = obs.clone()
     other[:, layout.unread] += torch.randn(64, len(layout.unread), generator=g)
-    heave[:, 0] += 0.01  # the oldest frame's heave [m]
+    moved = [obs.clone() for _ in kept]
+    for o, c in zip(moved, kept):
+        o[:, c] += 0.01  # the oldest frame's kept channel [m or m/s]
     run = lambda o: actor(TensorDict({"observation": o}, [64]))  # noqa: E731
     snapshot = DeterministicPolicy.from_actor(actor, 10.0)
     with torch.no_grad():
         out = run(obs)
         u, param = out["action"], out["param"]
         torch.testing.assert_close(run(other)["param"], param, rtol=0, atol=0)
-        assert float((run(heave)["param"] - param).abs().min()) > 1e-4
+        assert all(float((run(o)["param"] - param).abs().min()) > 1e-4 for o in moved)
         torch.testing.assert_close(snapshot(obs), u, rtol=1e-4, atol=1e-5)
         torch.testing.assert_close(snapshot(other), snapshot(obs), rtol=0, atol=0)
     assert float(snapshot.w0[layout.unread].abs().max()) == 0.0 and float(snapshot.skip[layout.unread].abs().max()) == 0
@@ -338,8 +344,30 @@ def test_a_heave_history_reads_only_the_older_frames_heave_and_rate():
     with torch.no_grad():
         for p in every.parameters():
             p.copy_(torch.randn(p.shape, generator=g) * 0.3)
-    with pytest.raises(ValueError, match="reads channels of older history frames .* \\(agent.history_inputs\\)"):
+    refused = r"reads channels of older history frames .* \(agent.history_inputs; before session 29 heave kept"
+    with pytest.raises(ValueError, match=refused):
         load_actor_weights(again, DeterministicPolicy.from_actor(every, 10.0))
+
+
+def test_every_shipped_policy_reads_only_the_channels_its_record_names():
+    """For every shipped policy the first layer and linear path of its program are zero on the inputs its
+    policy.json's layout leaves unread, and ddpg_robust (history_inputs rope) reads the rope's channels of its
+    older frames: recorded as heave (channels 2 and 3) it would read inputs its record leaves out."""
+    from ahc.agents.export import builtin_policies
+
+    for name in builtin_policies():
+        policy, meta = load_policy(resolve_policy_path(f"builtin:{name}"))
+        layout, buffers = ObservationLayout.from_meta(meta), dict(policy.named_buffers())
+        for key in ("w0", "skip"):
+            w = buffers.get(key)
+            if w is not None:
+                assert w.shape[0] == layout.width, (name, key)
+                assert float(w[layout.unread].abs().sum()) == 0.0, (name, key)
+    policy, meta = load_policy(resolve_policy_path("builtin:ddpg_robust"))
+    layout = ObservationLayout.from_meta(meta)
+    assert layout.history_inputs == "rope" and layout.history == 16
+    older_rope = [h * layout.frame + c for h in range(layout.history - 1) for c in (0, 1)]
+    assert float(dict(policy.named_buffers())["w0"][older_rope].abs().max()) > 0.0
 
 
 @pytest.mark.parametrize("kind", ["ddpg", "sac"])

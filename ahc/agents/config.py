@@ -32,8 +32,8 @@ class AgentConfig:
     to the tanh's input beside the MLP, starting at zero (DDPG and TD3): the MPC's unconstrained law is linear
     in the state and the preview, so an imitating actor fits it there exactly (docs/training.md);
     history: the networks see the last ``history`` observation frames (TorchRL's ``CatFrames``;
-    1 = the current one only, the paper); history_inputs: all | heave, what the older frames carry to the networks
-    (heave: the older frames' first two channels only, the rope's motion: `ahc.envs.observation`);
+    1 = the current one only, the paper); history_inputs: all | heave | rope, what the older frames carry to the
+    networks (heave: the MRU's heave and rate only; rope: the rope's motion only: `ahc.envs.observation`);
     policy_noise, noise_clip, policy_delay: TD3's target smoothing and delayed actor updates;
     alpha_init, alpha_lr: SAC's initial entropy coefficient and its learning rate (target entropy -1);
     base: null, or one of BASE_LAWS: the actor learns a residual on that law's command (DDPG and TD3);

@@ -21,7 +21,7 @@ from ahc.agents.networks import DeterministicPolicy, with_first_layer
 from ahc.envs.observation import HEAVE_CHANNELS, MEASUREMENTS, ObservationLayout
 
 #: The heave channel of a frame, z_winch [m] (`ahc.envs.observation`), then its rate's: the predictor's inputs.
-HEAVE = MEASUREMENTS - HEAVE_CHANNELS
+HEAVE = HEAVE_CHANNELS[0]
 
 
 def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, rate: bool = False,

@@ -38,9 +38,10 @@ class ObservationScale(nn.Module):
     and the base law's command (already fractions of their limits or of the holding pressure) are not
     scaled. z and zdot differ by orders of magnitude between sea states and the compensated motion is
     millimetres: a network learns faster on features of order one. The inputs the layout leaves unread
-    (``history_inputs`` heave: an older frame's channels but the heave and its rate) have zero rows in the map,
-    and an older frame's heave and rate, no longer a compensated motion in millimetres with ``'error'``, take
-    z_winch's and zdot_winch's scales."""
+    (``history_inputs`` heave or rope: an older frame's channels but the two it keeps) have zero rows in the map,
+    and the features in their places zero columns: an older frame's features are its two kept channels. With
+    ``'error'`` and rope they are the rope's motion, no compensated motion in millimetres but of the heave's size,
+    and take z_winch's and zdot_winch's scales."""
 
     def __init__(self, scale: Sequence[float], layout: ObservationLayout = ObservationLayout(),
                  features: str = "paper"):
@@ -54,10 +55,11 @@ class ObservationScale(nn.Module):
         frame_scale = torch.cat([scale, scale[2].repeat(layout.preview),
                                  torch.ones(layout.frame - MEASUREMENTS - layout.preview)])
         full_scale, full_map = frame_scale.repeat(layout.history), torch.block_diag(*[frame] * layout.history)
-        if layout.unread:
+        if layout.unread:  # the unread inputs' rows and the features in their places (no older compensated motion)
             full_map[layout.unread] = 0.0
-            if features == "error":
-                full_scale[layout.older_heave] = scale[[2, 3]].repeat(layout.history - 1)  # z_winch's, zdot_winch's
+            full_map[:, layout.unread] = 0.0
+            if features == "error" and layout.history_inputs == "rope":
+                full_scale[layout.older_first_two] = scale[[2, 3]].repeat(layout.history - 1)  # z_winch's, zdot_winch's
         self.register_buffer("scale", full_scale)
         self.register_buffer("map", full_map)
         self.unread = list(layout.unread)
@@ -70,9 +72,10 @@ class ObservationScale(nn.Module):
         self.history = layout.history
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        if self.unread:
-            obs = obs * self.keep
-        return (obs.unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2) / self.scale
+        if not self.unread:
+            return (obs.unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2) / self.scale
+        features = ((obs * self.keep).unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2)
+        return features * self.keep / self.scale
 
     def input_matrix(self) -> torch.Tensor:
         """(n_obs, n_obs): features = obs @ input_matrix()."""
@@ -295,7 +298,8 @@ def load_actor_weights(actor: TensorDictSequential, policy: nn.Module, name: str
         w = buffers.get(key)
         if unread and w is not None and w.shape[0] == unfold.shape[0] and bool(w[unread].abs().max() > 0):
             raise ValueError(f"{name}: the policy reads channels of older history frames that this actor does not "
-                             "read (agent.history_inputs)")
+                             "read (agent.history_inputs; before session 29 heave kept the rope's channels, now "
+                             "rope)")
     for i, (layer, w) in enumerate(zip(linears, weights)):
         if i == 0 and w.shape[0] == unfold.shape[0]:
             w = (unfold @ w.double()).to(layer.weight.dtype)

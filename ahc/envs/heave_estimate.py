@@ -19,10 +19,8 @@ import torch
 from tensordict import TensorDictBase
 from torchrl.envs import Transform
 
+from ahc.envs.observation import HEAVE_CHANNELS
 from ahc.estimation.kalman import KalmanHeaveEstimator
-
-#: The observation's measured heave and rate (`ahc.envs.observation`).
-HEAVE_CHANNELS = (2, 3)
 
 
 @dataclass

@@ -10,10 +10,11 @@ Table 2's 1 t; another payload holds at m / m_design - 1), then (if ``base``) th
 classical law a residual policy corrects, u_base / u_max [-] (`ahc.envs.base_law`). A policy with
 ``history`` H > 1 sees the last H frames side by side, oldest first, newest (t_k) last, as TorchRL's
 ``CatFrames`` stacks them; before H frames exist the first one is repeated (``CatFrames``' padding "same").
-With ``history_inputs`` ``heave`` the older frames reach the networks only through their first two channels (the
-networks' weights on every other channel of an older frame are zero: the input vector is the same, what the policy
-reads of it is not). Those are the rope's z_w - r and zdot_w - rdot, not the MRU's heave and rate (channels 2 and
-3) that the name says: a memory of the rope's motion, inside the loop (docs/environment.md, "Correction").
+With ``history_inputs`` ``heave`` the older frames reach the networks only through the MRU's heave and rate
+(channels 2 and 3, z_winch and zdot_winch): a memory of the ship's motion, outside the loop. With ``rope`` only
+through the rope's z_w - r and zdot_w - rdot (channels 0 and 1): a memory inside the loop, what ``heave`` kept
+until session 29 (docs/environment.md). The networks' weights on every other channel of an older frame are zero:
+the input vector is the same, what the policy reads of it is not.
 """
 
 from __future__ import annotations
@@ -26,16 +27,20 @@ MEASUREMENTS = 4
 DRIVE_CHANNELS = 2
 PRESSURE_CHANNELS = 1
 BASE_CHANNELS = 1
-#: What the older history frames carry to the networks: every channel, or their first two only (`heave`: the rope's).
-HISTORY_INPUTS = ("all", "heave")
-HEAVE_CHANNELS = 2
+#: What the older history frames carry to the networks: every channel, or the two that ``KEPT_CHANNELS`` names.
+HISTORY_INPUTS = ("all", "heave", "rope")
+#: A frame's MRU heave and rate (z_winch, zdot_winch), and the rope's motion (z_w - r, zdot_w - rdot).
+HEAVE_CHANNELS, ROPE_CHANNELS = (2, 3), (0, 1)
+#: The channels of an older frame that ``history_inputs`` keeps.
+KEPT_CHANNELS = {"heave": HEAVE_CHANNELS, "rope": ROPE_CHANNELS}
 
 
 @dataclass(frozen=True)
 class ObservationLayout:
     """preview: heave-preview samples per frame; drive: the drive's two channels per frame; pressure: the
 load pressure's channel; base: the base law's command as the frame's last channel; history: frames stacked
-(1: the current one only); history_inputs: all | heave, what the older frames carry (the module's docstring)."""
+(1: the current one only); history_inputs: all | heave | rope, what the older frames carry (the module's
+docstring)."""
 
     preview: int = 0
     drive: bool = False
@@ -78,19 +83,18 @@ load pressure's channel; base: the base law's command as the frame's last channe
         return self.history * self.frame
 
     @property
-    def older_heave(self) -> list[int]:
-        """Indices of the older frames' first two channels (every frame but the newest), those ``history_inputs``
-        heave keeps: the rope's z_w - r and zdot_w - rdot (see the module's docstring)."""
-        return [h * self.frame + c for h in range(self.history - 1) for c in range(HEAVE_CHANNELS)]
+    def older_first_two(self) -> list[int]:
+        """Indices of the older frames' first two channels (every frame but the newest)."""
+        return [h * self.frame + c for h in range(self.history - 1) for c in range(2)]
 
     @property
     def unread(self) -> list[int]:
-        """Indices of the inputs the networks do not read (``history_inputs`` heave: every channel of an older frame
-        but the heave and its rate)."""
+        """Indices of the inputs the networks do not read (``history_inputs`` heave or rope: every channel of an
+        older frame but the two it keeps, ``KEPT_CHANNELS``)."""
         if self.history_inputs == "all":
             return []
-        heave = set(self.older_heave)
-        return [i for i in range((self.history - 1) * self.frame) if i not in heave]
+        kept = KEPT_CHANNELS[self.history_inputs]
+        return [h * self.frame + c for h in range(self.history - 1) for c in range(self.frame) if c not in kept]
 
     def describe(self) -> str:
         parts = [f"{self.history} frame(s) of {self.frame}: 4 measurements"]
@@ -102,7 +106,8 @@ load pressure's channel; base: the base law's command as the frame's last channe
             parts.append("the load pressure (dp / dp_hold - 1)")
         if self.base:
             parts.append("the base law's command (u_base / u_max)")
-        older = "; of the older frames only the heave and its rate are read" if self.unread else ""
+        kept = {"heave": "the heave and its rate", "rope": "the rope's z_w - r and its rate"}
+        older = f"; of the older frames only {kept[self.history_inputs]} are read" if self.unread else ""
         return f"{self.width} inputs = " + ", ".join(parts) + older
 
     def to_dict(self) -> dict:

@@ -5,8 +5,9 @@
 # actor_bias: false gives a bias-free (positively homogeneous) actor; actor_out_init: the output layer's
 # initial range (+-, e.g. DDPG's 3e-3; null: PyTorch's default); actor_hidden: its hidden widths; actor_skip: a
 # linear path from the features beside the MLP (DDPG and TD3); history: observation frames the networks
-# see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); history_inputs: all | heave, what the
-# older frames carry (heave: the MRU's heave and rate only, a memory outside the loop); base: null, or a classical
+# see (TorchRL's CatFrames, oldest first; 1 = the current one, the paper); history_inputs: all | heave | rope, what
+# the older frames carry (heave: the MRU's heave and rate only, a memory outside the loop; rope: the rope's z_w - r
+# and its rate only, a memory inside it); base: null, or a classical
 # law (pd | feedforward | lqi | sliding_mode) whose command the actor corrects (a residual policy);
 # actor_warmup: gradient updates in which only the critic learns; init_policy: null or a policy folder
 # (builtin:<name> or a path) whose actor the training starts from (fine-tuning); critic_plant: the critic also takes each episode's drawn plant (DDPG, train_plant random; the actor does not).

@@ -81,7 +81,7 @@ agent:
   - 256
   actor_skip: true
   history: 16
-  history_inputs: heave
+  history_inputs: rope
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2
