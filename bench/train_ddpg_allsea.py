@@ -1,0 +1,96 @@
+"""Benchmark: the wall time of training ``ddpg_allsea`` from scratch, stage by stage (issue 15's goal 4).
+
+    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--out runs/bench/ddpg_allsea_<chain>]
+
+Runs a chain of ``ahc-train`` and ``ahc-fold`` commands one after the other, each on one thread, each stage in its
+own folder under ``--out`` and starting from the one before (docs/training.md, "The whole chain from scratch"):
+
+- ``shipped``, the chain of the shipped policy: ``imitation`` (``imitation=mpc``: the MPC with the predicted
+  preview distilled into a one-frame preview actor, its labels solved as in session 18, ``qp: batch``),
+  ``polish_log`` (400 steps of the log loss: session 22's), ``polish_beam`` (400 steps of the compensation loss at
+  90-135 deg: session 25's; the two give ``td3_preview``), ``fold`` (``ahc-fold``: a fixed predictor from the last 64
+  frames folded into the first layer) and ``polish_fold`` (200 steps of the power loss, the start-up scored);
+- ``direct``: ``imitation`` with the teacher's QPs solved exactly (``qp: dense``), ``fold``, and ``polish_fold`` of
+  400 steps at lr 5e-5.
+
+None runs its 800-2,400 TD3 frames (they only warmed a critic that nothing used) and every final report is on
+3000 s histories. Each stage's wall time goes to ``<out>/stages.csv`` (stage, seconds, command); the last line
+prints ``minutes_<stage>=`` for each and ``minutes_total=``. ``<out>/polish_fold/policy`` is the policy;
+``ahc-evaluate --config-name suite controller=policy controller.path=<out>/polish_fold/policy`` scores it. The
+host's speed moves within a day by up to 1.65x (docs/benchmarks.md, "The gradient polish"): compare runs made
+together.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+BIN = Path(sys.executable).parent
+COMMON = ("agent.obs_scale=[1,1,1,1] agent.actor_hidden=[512,512] agent.actor_skip=true env.observe_drive=true "
+          "train_seas=all_seas train.init_random_frames=0 train.select_on=all validation.headings=[135,90] "
+          "final.headings=[135,90] final.duration=3000 train.pool_records=32 train.total_frames=0 threads=1 "
+          "progress=false")
+IMITATION = ("agent=td3_error preview=predicted imitation=mpc imitation.iterations=1 imitation.epochs=30 "
+             "agent.actor_lr=1e-5 agent.actor_warmup=5000 agent.expl_sigma=0.02 agent.policy_noise=0.02 "
+             "agent.noise_clip=0.05 " + COMMON)
+PREVIEW_POLISH = ("agent=td3_error preview=predicted preview.predictor.startup_order=6 agent.actor_warmup=10000 "
+                  "polish=gradient polish.iterations=400 " + COMMON)
+FOLD_POLISH = ("agent=td3 agent.features=error agent.history=64 train_seas.heading_deg=[90,135] final.seeds=[2000] "
+               "polish=gradient polish.max_error=100 polish.loss=power polish.power=0.5 polish.settle_s=5 " + COMMON)
+#: chain -> its stages: (name, app, the overrides, the stage whose policy it starts from, the key that names it)
+CHAINS = {
+    "shipped": [
+        ("imitation", "ahc-train", IMITATION + " imitation.teacher.qp=batch", None, None),
+        ("polish_log", "ahc-train", PREVIEW_POLISH, "imitation", "agent.init_policy"),
+        ("polish_beam", "ahc-train", PREVIEW_POLISH + " polish.loss=compensation train_seas.heading_deg=[90,135]",
+         "polish_log", "agent.init_policy"),
+        ("fold", "ahc-fold", "", "polish_beam", "policy"),
+        ("polish_fold", "ahc-train", FOLD_POLISH + " polish.lr=3e-5 polish.iterations=200", "fold",
+         "agent.init_policy"),
+    ],
+    "direct": [
+        ("imitation", "ahc-train", IMITATION + " imitation.teacher.qp=dense", None, None),
+        ("fold", "ahc-fold", "", "imitation", "policy"),
+        ("polish_fold", "ahc-train", FOLD_POLISH + " polish.lr=5e-5 polish.iterations=400", "fold",
+         "agent.init_policy"),
+    ],
+}
+
+
+def commands(chain: str, out: Path) -> list[tuple[str, list[str]]]:
+    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``."""
+    result = []
+    for stage, app, overrides, source, key in CHAINS[chain]:
+        start = [f"{key}={out / source / 'policy'}"] if source else []
+        result.append((stage, [str(BIN / app), *overrides.split(), *start, f"hydra.run.dir={out / stage}"]))
+    return result
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--chain", choices=sorted(CHAINS), default="shipped")
+    parser.add_argument("--out", type=Path, default=None)
+    args = parser.parse_args()
+    out = (args.out or Path(f"runs/bench/ddpg_allsea_{args.chain}")).resolve()
+    rows = []
+    for stage, command in commands(args.chain, out):
+        print(f"{stage}: {shlex.join(command)}", flush=True)
+        start = time.perf_counter()
+        subprocess.run(command, check=True)
+        rows.append({"stage": stage, "seconds": time.perf_counter() - start, "command": shlex.join(command)})
+        print(f"{stage}: {rows[-1]['seconds'] / 60:.2f} min", flush=True)
+        pd.DataFrame(rows).to_csv(out / "stages.csv", index=False)
+    table = pd.DataFrame(rows)
+    print(" ".join(f"minutes_{r.stage}={r.seconds / 60:.2f}" for r in table.itertuples())
+          + f" minutes_total={table.seconds.sum() / 60:.2f}")
+
+
+if __name__ == "__main__":
+    main()
