@@ -20,9 +20,6 @@ import torch
 from ahc.agents.networks import DeterministicPolicy, with_first_layer
 from ahc.envs.observation import HEAVE_CHANNELS, MEASUREMENTS, ObservationLayout
 
-#: The heave channel of a frame, z_winch [m] (`ahc.envs.observation`), then its rate's: the predictor's inputs.
-HEAVE = HEAVE_CHANNELS[0]
-
 
 def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, rate: bool = False,
                  name: str = "policy") -> tuple[DeterministicPolicy, dict]:
@@ -46,7 +43,8 @@ def fold_preview(policy: torch.nn.Module, meta: dict, coefficients: np.ndarray, 
     lags = int(coefficients.shape[0]) // (1 + rate)
     folded = dataclasses.replace(layout, preview=0, history=lags)
     preview = slice(MEASUREMENTS, MEASUREMENTS + layout.preview)
-    inputs = torch.cat([torch.arange(lags) * folded.frame + HEAVE + c for c in range(1 + rate)])  # oldest first
+    # the predictor's inputs: each frame's heave z_winch, then (rate) its zdot_winch, oldest frame first
+    inputs = torch.cat([torch.arange(lags) * folded.frame + HEAVE_CHANNELS[c] for c in range(1 + rate)])
     newest = (lags - 1) * folded.frame
 
     def fold(w: torch.Tensor) -> torch.Tensor:  # (source width, out) -> (folded width, out)
