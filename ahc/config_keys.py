@@ -28,6 +28,13 @@ def is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def check_count(value: Any, key: str, low: int = 1) -> int:
+    """``value`` if it is an integer >= low (a bool is not one); else a ValueError naming ``key``."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise ValueError(f"{key} must be an integer >= {low}, got {value!r}")
+    return value
+
+
 def in_order_of(config: DictConfig, template: DictConfig) -> DictConfig:
     """``config`` with every mapping's keys in ``template``'s order (keys it lacks after them, as they come),
     interpolations kept. A checkpoint stores its config with sorted keys, and the order of a mapping is

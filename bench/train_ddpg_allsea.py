@@ -1,6 +1,6 @@
 """Benchmark: the wall time of training ``ddpg_allsea`` from scratch, stage by stage (issue 15's goal 4).
 
-    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--out runs/bench/ddpg_allsea_<chain>]
+    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--workers N] [--out DIR]
 
 Runs a chain of ``ahc-train`` and ``ahc-fold`` commands one after the other, each on one thread, each stage in its
 own folder under ``--out`` and starting from the one before (docs/training.md, "The whole chain from scratch"):
@@ -12,6 +12,9 @@ own folder under ``--out`` and starting from the one before (docs/training.md, "
   frames folded into the first layer) and ``polish_fold`` (200 steps of the power loss, the start-up scored);
 - ``direct``: ``imitation`` with the teacher's QPs solved exactly (``qp: dense``), ``fold``, and ``polish_fold`` of
   400 steps at lr 5e-5.
+
+``--workers N`` (default 1) splits the imitation's closed loops among N processes (``imitation.workers``); with
+``qp: batch`` each block of histories is its own QP, so the labels depend on N.
 
 None runs its 800-2,400 TD3 frames (they only warmed a critic that nothing used) and every final report is on
 3000 s histories. Each stage's wall time goes to ``<out>/stages.csv`` (stage, seconds, command); the last line
@@ -64,11 +67,13 @@ CHAINS = {
 }
 
 
-def commands(chain: str, out: Path) -> list[tuple[str, list[str]]]:
-    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``."""
+def commands(chain: str, out: Path, workers: int = 1) -> list[tuple[str, list[str]]]:
+    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``; workers: the imitation's."""
     result = []
     for stage, app, overrides, source, key in CHAINS[chain]:
         start = [f"{key}={out / source / 'policy'}"] if source else []
+        if stage == "imitation" and workers != 1:
+            start.append(f"imitation.workers={workers}")
         result.append((stage, [str(BIN / app), *overrides.split(), *start, f"hydra.run.dir={out / stage}"]))
     return result
 
@@ -76,11 +81,12 @@ def commands(chain: str, out: Path) -> list[tuple[str, list[str]]]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--chain", choices=sorted(CHAINS), default="shipped")
+    parser.add_argument("--workers", type=int, default=1, help="the imitation's processes (imitation.workers)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
     out = (args.out or Path(f"runs/bench/ddpg_allsea_{args.chain}")).resolve()
     rows = []
-    for stage, command in commands(args.chain, out):
+    for stage, command in commands(args.chain, out, args.workers):
         print(f"{stage}: {shlex.join(command)}", flush=True)
         start = time.perf_counter()
         subprocess.run(command, check=True)

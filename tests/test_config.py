@@ -1,6 +1,7 @@
 """The shipped Hydra configs build the simulator's objects, and agree with the code's defaults."""
 
 import dataclasses
+import re
 
 import pytest
 import torch
@@ -18,6 +19,10 @@ from ahc.config import (
     build_waves,
     build_winch,
 )
+from ahc.agents.config import AgentConfig
+from ahc.agents.polish import PolishConfig
+from ahc.agents.training import TrainConfig
+from ahc.controllers.mpc import MPCConfig
 from ahc.envs import EnvConfig, HeaveCompensationEnv, SyntheticHeave
 from ahc.evaluation.traces import TraceSelection
 from ahc.ocean import CraneGeometry
@@ -131,3 +136,18 @@ def test_agent_groups_build_the_documented_variants():
     assert build_agent_config(cfgs["ddpg_scaled"]).obs_scale == (0.05,) * 4
     shipped = build_agent_config(cfgs["ddpg_error"])
     assert (shipped.kind, shipped.features, shipped.gamma, shipped.actor_bias) == ("ddpg", "error", 0.95, False)
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: AgentConfig(batch_size=True), "agent.batch_size must be an integer >= 1, got True"),
+    (lambda: AgentConfig(actor_warmup=-1), "agent.actor_warmup must be an integer >= 0, got -1"),
+    (lambda: TrainConfig(envs=2.0), "train.envs must be an integer >= 1, got 2.0"),
+    (lambda: TrainConfig(total_frames=False), "train.total_frames must be an integer >= 0, got False"),
+    (lambda: EnvConfig(n_substeps=True), "env.n_substeps must be an integer >= 1, got True"),
+    (lambda: MPCConfig(horizon=0), "controller.horizon must be an integer >= 1, got 0"),
+    (lambda: PolishConfig(envs="32"), "polish.envs must be an integer >= 1, got '32'"),
+])
+def test_a_count_key_refuses_a_bool_a_float_a_string_and_a_value_below_its_least(build, message):
+    """Every integer key goes through one check (`ahc.config_keys.check_count`): YAML's true is not 1."""
+    with pytest.raises(ValueError, match=re.escape(message)):
+        build()

@@ -137,6 +137,7 @@ def test_an_actor_imitating_a_law_compensates_as_the_law():
     ({"kind": "dagger"}, "imitation.teacher must be an MPC"),
     ({"iterations": 0}, "imitation.iterations must be an integer >= 1"),
     ({"records": 2.5}, "imitation.records must be an integer >= 1"),
+    ({"workers": 0}, "imitation.workers must be an integer >= 1"),
     ({"duration": math.nan}, "imitation.duration must be a finite number > 0"),
     ({"lr": -1e-3}, "imitation.lr must be a finite number > 0"),
     ({"privileged_s": -1.0}, "imitation.privileged_s must be a finite number >= 0"),
@@ -144,3 +145,30 @@ def test_an_actor_imitating_a_law_compensates_as_the_law():
 def test_imitation_config_refuses_bad_values_by_name(values, message):
     with pytest.raises(ValueError, match=message):
         ImitationConfig(**values)
+
+
+def test_the_closed_loops_split_among_workers_give_the_imitation_of_one_process():
+    """imitation.workers = 2 runs the histories' closed loops in two processes (`ahc.agents.parallel`): with a
+    per-run teacher the iterations' rollouts, fits and the fitted actor are one process's, to rounding (a block
+    taken in the wrong order or from the wrong rows would fit other pairs in another order). The loops run in
+    float64: in float32 a batch's size moves the winch's last bits, and the fits amplify that."""
+    law = build_controller(base_law_spec("sliding_mode", 0.1, U_MAX), WinchParams())
+    train = _exo(100.0, seeds=(11, 12, 13))
+
+    def run(policy, exo, teacher, follow):
+        return run_actor(policy, exo, WinchParams(), 10, U_MAX, dtype=torch.float64, teacher=teacher, follow=follow)
+
+    def imitated(workers):
+        torch.manual_seed(3)
+        actor = make_actor(U_MAX, (0.01, 0.01, 0.5, 0.5), features="error")
+        cfg = ImitationConfig(kind="dagger", teacher={"kind": "mpc"}, iterations=2, epochs=15, workers=workers)
+        table = imitate(actor, train, lambda exo: _law_teacher(law, exo), run, cfg, U_MAX, 50,
+                        torch.Generator().manual_seed(0))
+        return table, actor.state_dict()
+
+    (one, weights), (two, split) = imitated(1), imitated(2)
+    assert two["pairs"].tolist() == one["pairs"].tolist() == [3 * 1001, 6 * 1001]
+    np.testing.assert_allclose(two["rollout_compensation_pct"], one["rollout_compensation_pct"], atol=1e-4)
+    np.testing.assert_allclose(two["loss"], one["loss"], rtol=1e-4)
+    for key, value in weights.items():
+        np.testing.assert_allclose(split[key], value, atol=1e-5, err_msg=key)

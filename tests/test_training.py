@@ -134,10 +134,11 @@ def test_a_residual_policy_on_the_lqi_trains_and_is_evaluated_with_its_law(tmp_p
 def test_training_after_imitating_the_mpc_starts_from_the_imitated_actor(tmp_path):
     """imitation=mpc: DAgger's table (the teacher's rollout first, then the actor's), the imitated actor validated
     at frame 0 as the first candidate, policy.json records the imitation, ahc-evaluate reproduces the final
-    numbers."""
+    numbers. The closed loops run in two processes (imitation.workers, one history each)."""
     out = tmp_path / "imitated"
     proc = _train(out, "agent=td3_error", "env.observe_drive=true", "imitation=mpc", "imitation.records=2",
-                  "imitation.duration=60", "imitation.iterations=2", "imitation.epochs=2", "train.total_frames=800",
+                  "imitation.duration=60", "imitation.iterations=2", "imitation.epochs=2", "imitation.workers=2",
+                  "train.total_frames=800",
                   "train.eval_every=800", "agent.actor_warmup=1000")
     assert proc.returncode == 0, proc.stderr
     table = pd.read_csv(out / "imitation.csv")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ahc.config_keys import check_count
 from ahc.envs.observation import HISTORY_INPUTS
 
 AGENTS = ("ddpg", "td3", "sac")
@@ -111,11 +112,8 @@ class AgentConfig:
                 raise ValueError(f"agent.{key} must be a finite number >= 0, got {v!r}")
         if not (0 < self.tau <= 1 and 0 < self.gamma < 1):
             raise ValueError(f"agent.tau must be in (0, 1] and agent.gamma in (0, 1), got {self.tau}, {self.gamma}")
-        if isinstance(self.actor_warmup, bool) or not (isinstance(self.actor_warmup, int) and self.actor_warmup >= 0):
-            raise ValueError(f"agent.actor_warmup must be an integer >= 0, got {self.actor_warmup!r}")
+        check_count(self.actor_warmup, "agent.actor_warmup", 0)
         if self.history_inputs not in HISTORY_INPUTS:
             raise ValueError(f"agent.history_inputs must be one of {list(HISTORY_INPUTS)}, got {self.history_inputs!r}")
         for key in ("batch_size", "buffer_size", "policy_delay", "history"):
-            v = getattr(self, key)
-            if not (isinstance(v, int) and v >= 1):
-                raise ValueError(f"agent.{key} must be an integer >= 1, got {v!r}")
+            check_count(getattr(self, key), f"agent.{key}")

@@ -29,7 +29,10 @@ from tensordict import TensorDict
 from tensordict.nn import TensorDictSequential
 
 from ahc.agents.networks import DeterministicPolicy
+from ahc.agents.parallel import run_blocks
+from ahc.config_keys import check_count
 from ahc.controllers._checks import check_tuning
+from ahc.evaluation.harness import Rollout
 from ahc.evaluation.metrics import heave_compensation_pct
 
 IMITATION_KINDS = ("none", "dagger")
@@ -44,7 +47,9 @@ class ImitationConfig:
     duration [s]: the first this many seconds of each (a label costs one QP solve: about 0.5 ms at the teacher's
     eps 1e-5 with one QP per history, bench/mpc_qp.py); privileged_s [s]: the teacher's preview is the true future
     over the first this many seconds of each history; epochs, lr, batch_size: the least-squares fit after each
-    iteration (Adam, cosine-annealed lr)."""
+    iteration (Adam, cosine-annealed lr); workers: processes each iteration's closed loops are split among, in
+    contiguous blocks of the histories (`ahc.agents.parallel`; with the teacher's ``qp: batch`` each block is its
+    own QP, so its labels depend on them; with dense or per_run only by float rounding)."""
 
     kind: str = "none"
     teacher: dict | None = None
@@ -55,14 +60,13 @@ class ImitationConfig:
     epochs: int = 30
     lr: float = 1e-3
     batch_size: int = 256
+    workers: int = 1
 
     def __post_init__(self) -> None:
         if self.kind not in IMITATION_KINDS:
             raise ValueError(f"imitation.kind must be one of {list(IMITATION_KINDS)}, got {self.kind!r}")
-        for key in ("iterations", "records", "epochs", "batch_size"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                raise ValueError(f"imitation.{key} must be an integer >= 1, got {v!r}")
+        for key in ("iterations", "records", "epochs", "batch_size", "workers"):
+            check_count(getattr(self, key), f"imitation.{key}")
         check_tuning(self, ("duration", "lr"), ("privileged_s",), prefix="imitation")
         if self.kind == "dagger":
             teacher = self.teacher if isinstance(self.teacher, dict) else {}
@@ -116,16 +120,19 @@ def rollout_compensation_pct(rollout, z: np.ndarray, start: int) -> np.ndarray:
 
 def imitate(actor: TensorDictSequential, exo, teacher: Callable[[object], Teacher], run: Callable,
             cfg: ImitationConfig, u_max: float, settle_steps: int, generator: torch.Generator) -> pd.DataFrame:
-    """Train ``actor`` by DAgger on the histories ``exo``: ``teacher(exo)`` gives a fresh `Teacher` per rollout,
-    ``run(policy, exo, teacher, follow)`` the closed loop (`run_actor` with this run's layout and plant). One
-    table row per iteration: who was followed, the pairs so far, the fit's loss, the rollout's mean compensation
-    % (scored from settle_steps) and seconds."""
+    """Train ``actor`` by DAgger on the histories ``exo``: ``teacher(exo)`` gives a fresh `Teacher` per rollout
+    (per block of ``cfg.workers``), ``run(policy, exo, teacher, follow)`` the closed loop (`run_actor` with this
+    run's layout and plant). One table row per iteration: who was followed, the pairs so far, the fit's loss, the
+    rollout's mean compensation % (scored from settle_steps), the rollout's seconds (the labels) and the
+    iteration's."""
     b = exo.z.shape[0]
     observations, targets, weights, rows = [], [], [], []
     for iteration in range(cfg.iterations):
         start = time.perf_counter()
-        follow = np.full(b, iteration == 0)
-        rollout = run(DeterministicPolicy.from_actor(actor, u_max), exo, teacher(exo), follow)
+        follow, policy = np.full(b, iteration == 0), DeterministicPolicy.from_actor(actor, u_max)
+        rollout = Rollout.concatenate(run_blocks(
+            lambda runs: run(policy, exo.rows(runs), teacher(exo.rows(runs)), follow[runs]), b, cfg.workers))
+        rollout_seconds = time.perf_counter() - start
         taught = rollout.teacher_actions  # (B, K)
         observations.append(rollout.observations.reshape(-1, rollout.observations.shape[-1]))
         targets.append(taught.reshape(-1))
@@ -136,8 +143,8 @@ def imitate(actor: TensorDictSequential, exo, teacher: Callable[[object], Teache
         rows.append({"iteration": iteration, "followed": "teacher" if iteration == 0 else "actor",
                      "pairs": sum(len(t) for t in targets), "loss": loss,
                      "rollout_compensation_pct": float(rollout_compensation_pct(rollout, exo.z, settle_steps).mean()),
-                     "seconds": time.perf_counter() - start})
+                     "rollout_seconds": rollout_seconds, "seconds": time.perf_counter() - start})
         print(f"imitation {iteration + 1}/{cfg.iterations}: {rows[-1]['followed']} followed, "
               f"{rows[-1]['pairs']} pairs, loss {loss:.3g}, rollout {rows[-1]['rollout_compensation_pct']:.2f} %, "
-              f"{rows[-1]['seconds']:.0f} s", flush=True)
+              f"{rows[-1]['seconds']:.0f} s ({rollout_seconds:.0f} s of them the rollout)", flush=True)
     return pd.DataFrame(rows)

@@ -28,7 +28,7 @@ import torch
 from tensordict.nn import TensorDictSequential
 from torchrl.envs import EnvBase
 
-from ahc.config_keys import is_number
+from ahc.config_keys import check_count, is_number
 
 POLISH_KINDS = ("none", "gradient")
 POLISH_LOSSES = ("log", "compensation", "power")
@@ -62,9 +62,7 @@ class PolishConfig:
         if self.loss not in POLISH_LOSSES:
             raise ValueError(f"polish.loss must be one of {list(POLISH_LOSSES)}, got {self.loss!r}")
         for key in ("iterations", "envs", "validate_every"):
-            v = getattr(self, key)
-            if not (is_number(v) and isinstance(v, int) and v >= 1):
-                raise ValueError(f"polish.{key} must be an integer >= 1, got {v!r}")
+            check_count(getattr(self, key), f"polish.{key}")
         for key in ("lr", "horizon_s", "max_error", "clip"):
             v = getattr(self, key)
             if not (is_number(v) and math.isfinite(v) and v > 0):

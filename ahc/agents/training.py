@@ -29,6 +29,7 @@ from torchrl.envs import Compose, InitTracker, TransformedEnv
 
 from ahc.agents.export import PROGRAM, export_onnx, export_policy
 from ahc.agents.off_policy import Agent
+from ahc.config_keys import check_count
 from ahc.controllers.law import LinearLaw
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
 from ahc.envs.base_law import BaseLawObservation
@@ -99,13 +100,9 @@ class TrainConfig:
             raise ValueError(f"train.pool_scale must be [lo, hi] with 0 < lo <= hi, got {self.pool_scale!r}")
         object.__setattr__(self, "pool_scale", (float(lo_hi[0]), float(lo_hi[1])))
         for key in ("envs", "frames_per_batch", "pool_records", "eval_every", "checkpoint_every"):
-            v = getattr(self, key)
-            if not (isinstance(v, int) and v >= 1):
-                raise ValueError(f"train.{key} must be an integer >= 1, got {v!r}")
+            check_count(getattr(self, key), f"train.{key}")
         for key in ("total_frames", "init_random_frames"):
-            v = getattr(self, key)
-            if not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
-                raise ValueError(f"train.{key} must be an integer >= 0, got {v!r}")
+            check_count(getattr(self, key), f"train.{key}", 0)
         if self.frames_per_batch % self.envs:
             raise ValueError(
                 f"train.frames_per_batch ({self.frames_per_batch}) must be a multiple of train.envs ({self.envs})"

@@ -29,18 +29,11 @@ from ahc.agents.fold import fold_preview
 from ahc.agents.pool import training_pool
 from ahc.agents.training import TrainConfig
 from ahc.config import build_heave_model, build_sea_states, build_winch, to_dict
-from ahc.config_keys import is_number
+from ahc.config_keys import check_count, is_number
 from ahc.ocean.sea_distribution import build_training_seas
 from ahc.prediction.fixed import fit_fixed_predictor, fixed_prediction_error
 from ahc.prediction.preview import PreviewConfig
 from ahc.runinfo import atomic_write_csv, write_run_record
-
-
-def _count(node, key: str, low: int = 1) -> int:
-    v = node.get(key.split(".")[-1])
-    if isinstance(v, bool) or not isinstance(v, int) or v < low:
-        raise ValueError(f"{key} must be an integer >= {low}, got {v!r}")
-    return v
 
 
 def _history_source(cfg: DictConfig, fit: dict):
@@ -70,7 +63,7 @@ def fold(cfg: DictConfig) -> tuple[torch.nn.Module, dict, pd.DataFrame, pd.DataF
     torch.set_num_threads(int(cfg.threads))
     path = str(cfg.policy)
     policy, meta = load_policy(path if path.startswith(BUILTIN) else to_absolute_path(path))
-    lags = _count(cfg, "history")
+    lags = check_count(cfg.get("history"), "history")
     dt = float(cfg.waves.dt)
     if not math.isclose(dt, float(meta["dt"]), rel_tol=1e-9):
         raise ValueError(f"waves.dt = {dt} s but the policy {path!r} runs at dt = {meta['dt']} s")
@@ -87,12 +80,12 @@ def fold(cfg: DictConfig) -> tuple[torch.nn.Module, dict, pd.DataFrame, pd.DataF
     for key, value in flags.items():
         if not isinstance(value, bool):
             raise ValueError(f"fit.{key} must be true or false, got {value!r}")
-    seeds = _count(cfg.fit, "fit.seed", 0), _count(cfg.check, "check.seed", 0)
+    seeds = check_count(cfg.fit.get("seed"), "fit.seed", 0), check_count(cfg.check.get("seed"), "check.seed", 0)
     if seeds[0] == seeds[1]:
         raise ValueError(f"check.seed must differ from fit.seed ({seeds[0]}): the check histories would be the fit's")
     draw = _history_source(cfg, fit)
-    fit_z, fit_v, fit_rows = draw(_count(cfg.fit, "fit.records"), seeds[0], "fit")
-    check_z, check_v, check_rows = draw(_count(cfg.check, "check.records"), seeds[1], "check")
+    fit_z, fit_v, fit_rows = draw(check_count(cfg.fit.get("records"), "fit.records"), seeds[0], "fit")
+    check_z, check_v, check_rows = draw(check_count(cfg.check.get("records"), "check.records"), seeds[1], "check")
     rate = flags["rate"]
     coefficients = fit_fixed_predictor(fit_z, lags, horizons, ridge, hold=flags["hold"], rate=fit_v if rate else None)
     folded, entries = fold_preview(policy, meta, coefficients, rate=rate, name="policy")

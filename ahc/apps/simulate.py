@@ -17,6 +17,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from ahc.config import build_heave_model, build_sea_states, build_winch, to_dict
+from ahc.config_keys import check_count
 from ahc.evaluation.metrics import max_abs, rms
 from ahc.ocean.recorded import load_heave_file
 from ahc.runinfo import atomic_write_csv, write_run_record
@@ -57,8 +58,7 @@ def simulate(cfg: DictConfig) -> pd.DataFrame:
         raise ValueError(f"heave.source must be one of {HEAVE_SOURCES}, got {cfg.heave.source!r}")
     if cfg.heave.source == "file":
         return recorded_statistics(cfg)
-    if not (isinstance(cfg.realisations, int) and cfg.realisations >= 1):
-        raise ValueError(f"realisations must be an integer >= 1, got {cfg.realisations!r}")
+    check_count(cfg.realisations, "realisations")
     waves = to_dict(cfg.waves)
     duration, dt = float(waves["duration"]), float(waves["dt"])
     winch = build_winch(cfg.winch)

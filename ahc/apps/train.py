@@ -38,7 +38,7 @@ from ahc.config import (
     base_law_spec, build, build_controller, build_disturbance, build_env_config, build_headings, build_heave_model,
     build_mpc, build_noise, build_oracle, build_preview, build_sea_states, build_seeds, build_winch, to_dict,
 )
-from ahc.config_keys import in_order_of
+from ahc.config_keys import check_count, in_order_of
 from ahc.envs import HeaveCompensationEnv
 from ahc.envs.delays import env_sensor_and_drive
 from ahc.envs.observation import ObservationLayout
@@ -281,8 +281,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     online = None if estimator.kind == "none" else KalmanHeaveEstimator(
         estimator, env_cfg.dt, *noise_model(estimator, spectra[0]))
     n_plants, ends = cfg.validation.get("plants", 0), cfg.validation.get("plant_ends", False)
-    if isinstance(n_plants, bool) or not isinstance(n_plants, int) or n_plants < 0:
-        raise ValueError(f"validation.plants must be an integer >= 0, got {n_plants!r}")
+    check_count(n_plants, "validation.plants", 0)
     if not isinstance(ends, bool):
         raise ValueError(f"validation.plant_ends must be true or false, got {ends!r}")
     for key, asked in (("plants", n_plants), ("plant_ends", ends)):

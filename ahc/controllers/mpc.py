@@ -29,6 +29,7 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
+from ahc.config_keys import check_count
 from ahc.controllers._checks import check_tuning
 from ahc.prediction.autoregressive import ARConfig
 from ahc.prediction.preview import PREVIEW_KINDS
@@ -59,9 +60,7 @@ class MPCConfig:
     def __post_init__(self) -> None:
         check_tuning(self, ("dt", "u_max", "eps"), ("r_u",))
         for key in ("horizon", "max_iter"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                raise ValueError(f"controller.{key} must be an integer >= 1, got {v!r}")
+            check_count(getattr(self, key), f"controller.{key}")
         if self.preview not in PREVIEW_KINDS:
             raise ValueError(f"controller.preview must be one of {PREVIEW_KINDS}, got {self.preview!r}")
         if self.qp not in QP_KINDS:

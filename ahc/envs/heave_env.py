@@ -30,6 +30,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from ahc.config_keys import check_count
 from ahc.envs.delays import CommandBuffer, env_sensor_and_drive, sensed_record
 from ahc.envs.observation import ObservationLayout
 from ahc.envs.plant_bank import PlantBank
@@ -88,9 +89,7 @@ class EnvConfig:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"env.{key} must be a finite number > 0, got {value!r}")
         for key in ("n_substeps", "episode_steps"):
-            value = getattr(self, key)
-            if not (isinstance(value, int) and value >= 1):
-                raise ValueError(f"env.{key} must be an integer >= 1, got {value!r}")
+            check_count(getattr(self, key), f"env.{key}")
         if self.initial_state not in INITIAL_STATES:
             raise ValueError(
                 f"env.initial_state must be one of {INITIAL_STATES}, got {self.initial_state!r}"
@@ -149,8 +148,7 @@ class HeaveCompensationEnv(EnvBase):
         actuator: ActuatorConfig | None = None,
         plants: PlantDistribution | None = None,
     ):
-        if not (isinstance(batch_size, int) and batch_size >= 1):
-            raise ValueError(f"env.batch_size must be an integer >= 1, got {batch_size!r}")
+        check_count(batch_size, "env.batch_size")
         sources = (("heave", heave), ("noise", noise), ("disturbance", disturbance), ("reference", reference))
         for name, src in sources:
             if src is not None and not math.isclose(src.dt, config.dt):

@@ -19,6 +19,7 @@ import torch
 from tensordict import TensorDictBase
 from torchrl.envs import Transform
 
+from ahc.config_keys import check_count
 from ahc.envs.observation import HEAVE_CHANNELS
 from ahc.estimation.kalman import KalmanHeaveEstimator
 
@@ -41,8 +42,7 @@ class KalmanHeaveObservation(Transform):
 
     def __init__(self, estimator: KalmanHeaveEstimator, episode_steps: int, key: str = "observation"):
         super().__init__(in_keys=[key], out_keys=[key])
-        if not (isinstance(episode_steps, int) and episode_steps >= 1):
-            raise ValueError(f"episode_steps must be an integer >= 1, got {episode_steps!r}")
+        check_count(episode_steps, "episode_steps")
         self.estimator, self.key = estimator, key
         self.n_samples = episode_steps + 1
         self.fits = frozenset(estimator.cfg.fit_indices(estimator.dt, self.n_samples))

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 from torchrl.envs import CatFrames
 
+from ahc.config_keys import check_count
+
 MEASUREMENTS = 4
 DRIVE_CHANNELS = 2
 PRESSURE_CHANNELS = 1
@@ -51,9 +53,7 @@ docstring)."""
 
     def __post_init__(self) -> None:
         for key, low in (("preview", 0), ("history", 1)):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, int) or v < low:
-                raise ValueError(f"observation {key} must be an integer >= {low}, got {v!r}")
+            check_count(getattr(self, key), f"observation {key}", low)
         for key in ("drive", "base", "pressure"):
             if not isinstance(getattr(self, key), bool):
                 raise ValueError(f"observation {key} must be true or false, got {getattr(self, key)!r}")

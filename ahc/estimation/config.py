@@ -6,17 +6,13 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
-from ahc.config_keys import is_number
+from ahc.config_keys import check_count, is_number
 
 ESTIMATOR_KINDS = ("none", "kalman", "wiener", "lowpass")
 
 
 def _positive(value: Any) -> bool:
     return is_number(value) and math.isfinite(value) and value > 0
-
-
-def _order(value: Any, least: int) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value >= least
 
 
 @dataclass(frozen=True)
@@ -65,8 +61,7 @@ class EstimatorConfig:
             value = getattr(self, f.name)
             if f.name in ("modes", "rolloff_order", "noise_order", "order"):
                 least = 2 if f.name == "rolloff_order" else 1  # the rate is read off the low-pass's state
-                if not _order(value, least):
-                    raise ValueError(f"estimator.{f.name} must be an integer >= {least}, got {value!r}")
+                check_count(value, f"estimator.{f.name}", least)
             elif f.name == "noise_density":
                 if value is not None and not (is_number(value) and math.isfinite(value) and value >= 0):
                     raise ValueError(f"estimator.noise_density must be null or a finite number >= 0 "

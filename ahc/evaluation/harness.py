@@ -101,6 +101,13 @@ class Exogenous:
         """The heave rate the controller is told at t_k [m/s] (B, K), as `measured_z`."""
         return self.seen_zdot if self.input_noise is None else self.seen_zdot + self.input_noise[..., 1]
 
+    def rows(self, runs: slice) -> Exogenous:
+        """The runs ``runs`` of this batch, every (B, ...) array and per-run tuple cut alike."""
+        cut = {f: getattr(self, f)[runs] for f in ("sea_states", "seeds", "z", "zdot", "noise", "disturbance",
+                                                   "reference", "headings", "sensed_z", "sensed_zdot")
+               if getattr(self, f) is not None}
+        return replace(self, **cut)
+
     @property
     def labels(self) -> list[str]:
         """``sea/seed_N`` per run; ``sea@H deg/seed_N`` when the runs span several headings."""
@@ -209,6 +216,12 @@ class Rollout:
     actions: np.ndarray
     observations: np.ndarray | None = None
     teacher_actions: np.ndarray | None = None
+
+    @staticmethod
+    def concatenate(parts: Sequence[Rollout]) -> Rollout:
+        """One rollout of the runs of ``parts``, in their order."""
+        return Rollout(*(None if getattr(parts[0], f) is None else np.concatenate([getattr(p, f) for p in parts])
+                         for f in ("states", "actions", "observations", "teacher_actions")))
 
 
 def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1,

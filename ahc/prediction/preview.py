@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from ahc.config_keys import check_count
 from ahc.prediction.autoregressive import ARConfig, ARPredictor
 
 PREVIEW_KINDS = ("perfect", "predicted", "none")
@@ -48,9 +49,7 @@ class PreviewConfig:
 
     def __post_init__(self) -> None:
         for key, low in (("steps", 0), ("stride", 1)):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, int) or v < low:
-                raise ValueError(f"preview.{key} must be an integer >= {low}, got {v!r}")
+            check_count(getattr(self, key), f"preview.{key}", low)
         if self.kind not in ("perfect", "predicted"):
             raise ValueError(f"preview.kind must be one of ('perfect', 'predicted'), got {self.kind!r}")
 

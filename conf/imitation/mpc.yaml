@@ -16,3 +16,4 @@ privileged_s: 0.0 # s at the start of each history over which the teacher's prev
 epochs: 30
 lr: 1.0e-3
 batch_size: 256
+workers: 1        # processes the closed loops are split among (histories in blocks; 2 on a 2-core machine)
