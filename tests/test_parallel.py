@@ -34,3 +34,20 @@ def test_an_error_in_a_worker_is_raised_naming_its_runs_and_the_cause():
 
     with pytest.raises(RuntimeError, match=r"(?s)the worker for runs 2\.\.3 failed: .*ValueError: a QP failed"):
         run_blocks(fn, 4, 2)
+
+
+def test_an_error_in_this_process_stops_the_workers():
+    """The first block fails here while the other sleeps in its child: the error is raised at once and the child
+    is stopped, not left behind."""
+    import multiprocessing
+    import time
+
+    def fn(runs):
+        if runs.start == 0:
+            raise ValueError("the first block failed")
+        time.sleep(60)
+
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match="the first block failed"):
+        run_blocks(fn, 2, 2)
+    assert time.perf_counter() - start < 30 and not multiprocessing.active_children()

@@ -23,7 +23,8 @@ def blocks(n_runs: int, workers: int) -> list[slice]:
 
 def run_blocks(fn: Callable[[slice], T], n_runs: int, workers: int) -> list[T]:
     """[fn(block) for block in blocks(n_runs, workers)], the first block here and the others in forked processes
-    at the same time; an exception in a child is raised here with its traceback."""
+    at the same time; an exception in a child is raised here with its traceback, and after any error the
+    children still running are stopped."""
     parts = blocks(n_runs, workers)
     if len(parts) == 1:
         return [fn(parts[0])]
@@ -35,17 +36,24 @@ def run_blocks(fn: Callable[[slice], T], n_runs: int, workers: int) -> list[T]:
         child.start()
         send.close()
         children.append((child, receive, part))
-    results = [fn(parts[0])]
-    for child, receive, part in children:
-        try:
-            ok, value = receive.recv()
-        except EOFError:
-            ok, value = False, "it exited without a result"
-        child.join()
-        if not ok:
-            raise RuntimeError(f"the worker for runs {part.start}..{part.stop - 1} failed: {value}")
-        results.append(value)
-    return results
+    failed = True
+    try:
+        results = [fn(parts[0])]
+        for child, receive, part in children:
+            try:
+                ok, value = receive.recv()
+            except EOFError:
+                ok, value = False, "it exited without a result"
+            if not ok:
+                raise RuntimeError(f"the worker for runs {part.start}..{part.stop - 1} failed: {value}")
+            results.append(value)
+        failed = False
+        return results
+    finally:
+        for child, _, _ in children:
+            if failed:
+                child.terminate()
+            child.join()
 
 
 def _child(fn: Callable[[slice], T], part: slice, send) -> None:
