@@ -1,7 +1,7 @@
 """Splitting a batch of independent runs among processes: contiguous blocks, the first in this process and each
 other in a forked child (the callable and its closure are inherited, not pickled; each child's result is sent
 back through a pipe), for work that is sequential in time and independent across runs (the imitation's teacher:
-one QP per run and step)."""
+one QP per run and step). Forking needs a POSIX system; one worker forks nothing."""
 
 from __future__ import annotations
 
