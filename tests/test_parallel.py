@@ -1,7 +1,9 @@
 """Splitting a batch of runs among processes (`ahc.agents.parallel`): contiguous blocks that cover every run once,
 each other block in its own process, the results in the blocks' order, and a child's error raised in the parent."""
 
+import multiprocessing
 import os
+import time
 
 import numpy as np
 import pytest
@@ -39,9 +41,6 @@ def test_an_error_in_a_worker_is_raised_naming_its_runs_and_the_cause():
 def test_an_error_in_this_process_stops_the_workers():
     """The first block fails here while the other sleeps in its child: the error is raised at once and the child
     is stopped, not left behind."""
-    import multiprocessing
-    import time
-
     def fn(runs):
         if runs.start == 0:
             raise ValueError("the first block failed")

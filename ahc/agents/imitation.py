@@ -130,8 +130,12 @@ def imitate(actor: TensorDictSequential, exo, teacher: Callable[[object], Teache
     for iteration in range(cfg.iterations):
         start = time.perf_counter()
         follow, policy = np.full(b, iteration == 0), DeterministicPolicy.from_actor(actor, u_max)
-        rollout = Rollout.concatenate(run_blocks(
-            lambda runs: run(policy, exo.rows(runs), teacher(exo.rows(runs)), follow[runs]), b, cfg.workers))
+
+        def block(runs: slice):  # one worker's histories, their teacher and whom they follow
+            part = exo.rows(runs)
+            return run(policy, part, teacher(part), follow[runs])
+
+        rollout = Rollout.concatenate(run_blocks(block, b, cfg.workers))
         rollout_seconds = time.perf_counter() - start
         taught = rollout.teacher_actions  # (B, K)
         observations.append(rollout.observations.reshape(-1, rollout.observations.shape[-1]))

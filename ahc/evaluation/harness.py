@@ -19,7 +19,7 @@ import hashlib
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import pandas as pd
@@ -220,8 +220,8 @@ class Rollout:
     @staticmethod
     def concatenate(parts: Sequence[Rollout]) -> Rollout:
         """One rollout of the runs of ``parts``, in their order."""
-        return Rollout(*(None if getattr(parts[0], f) is None else np.concatenate([getattr(p, f) for p in parts])
-                         for f in ("states", "actions", "observations", "teacher_actions")))
+        return Rollout(*(None if getattr(parts[0], f.name) is None
+                         else np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Rollout)))
 
 
 def run_law(law: LinearLaw, exo: Exogenous, winch: WinchParams = WinchParams(), n_substeps: int = 1,
