@@ -1,6 +1,6 @@
 """Benchmark: the wall time of training ``ddpg_allsea`` from scratch, stage by stage (issue 15's goal 4).
 
-    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--workers N] [--out DIR]
+    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--workers N] [--width W] [--out DIR]
 
 Runs a chain of ``ahc-train`` and ``ahc-fold`` commands one after the other, each on one thread, each stage in its
 own folder under ``--out`` and starting from the one before (docs/training.md, "The whole chain from scratch"):
@@ -14,11 +14,15 @@ own folder under ``--out`` and starting from the one before (docs/training.md, "
   400 steps at lr 5e-5.
 
 ``--workers N`` (default 1) splits the imitation's closed loops among N processes (``imitation.workers``); with
-``qp: batch`` each block of histories is its own QP, so the labels depend on N.
+``qp: batch`` each block of histories is its own QP, so the labels depend on N. ``--width W`` (default 512, the shipped actors') sets both hidden layers of the actor in every
+stage (session 31 measured 256).
 
 None runs its 800-2,400 TD3 frames (they only warmed a critic that nothing used) and every final report is on
-3000 s histories. Each stage's wall time goes to ``<out>/stages.csv`` (stage, seconds, command); the last line
-prints ``minutes_<stage>=`` for each and ``minutes_total=``. ``<out>/polish_fold/policy`` is the policy;
+3000 s histories. Each stage's wall time goes to ``<out>/stages.csv`` (stage, seconds, report_seconds: the final
+report's part, from the stage's ``timing.csv``; ``ahc-fold`` has none, host_matmul_us: the host's speed just before
+the stage, the median microseconds of a 32 x 512 by 512 x 512 product on one thread, command); the last lines print
+``minutes_<stage>=`` for each and ``minutes_total=``, then ``trained_<stage>=``: the minutes from the chain's start
+to that stage's policy, the final reports left out (goal 4 counts the training, not the evaluation after it). ``<out>/polish_fold/policy`` is the policy;
 ``ahc-evaluate --config-name suite controller=policy controller.path=<out>/polish_fold/policy`` scores it. The
 host's speed moves within a day by up to 1.65x (docs/benchmarks.md, "The gradient polish"): compare runs made
 together.
@@ -34,6 +38,7 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import torch
 
 BIN = Path(sys.executable).parent
 COMMON = ("agent.obs_scale=[1,1,1,1] agent.actor_hidden=[512,512] agent.actor_skip=true env.observe_drive=true "
@@ -67,10 +72,12 @@ CHAINS = {
 }
 
 
-def commands(chain: str, out: Path, workers: int = 1) -> list[tuple[str, list[str]]]:
-    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``; workers: the imitation's."""
+def commands(chain: str, out: Path, workers: int = 1, width: int = 512) -> list[tuple[str, list[str]]]:
+    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``; workers: the imitation's; width:
+    the actor's hidden layers."""
     result = []
     for stage, app, overrides, source, key in CHAINS[chain]:
+        overrides = overrides.replace("agent.actor_hidden=[512,512]", f"agent.actor_hidden=[{width},{width}]")
         start = [f"{key}={out / source / 'policy'}"] if source else []
         if stage == "imitation" and workers != 1:
             start.append(f"imitation.workers={workers}")
@@ -82,20 +89,49 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--chain", choices=sorted(CHAINS), default="shipped")
     parser.add_argument("--workers", type=int, default=1, help="the imitation's processes (imitation.workers)")
+    parser.add_argument("--width", type=int, default=512, help="the actor's hidden layers (agent.actor_hidden)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
     out = (args.out or Path(f"runs/bench/ddpg_allsea_{args.chain}")).resolve()
     rows = []
-    for stage, command in commands(args.chain, out, args.workers):
-        print(f"{stage}: {shlex.join(command)}", flush=True)
+    for stage, command in commands(args.chain, out, args.workers, args.width):
+        speed = host_matmul_us()
+        print(f"{stage}: {shlex.join(command)} (host: {speed:.0f} us per product)", flush=True)
         start = time.perf_counter()
         subprocess.run(command, check=True)
-        rows.append({"stage": stage, "seconds": time.perf_counter() - start, "command": shlex.join(command)})
+        rows.append({"stage": stage, "seconds": time.perf_counter() - start, "report_seconds": report_seconds(
+            out / stage), "host_matmul_us": speed, "command": shlex.join(command)})
         print(f"{stage}: {rows[-1]['seconds'] / 60:.2f} min", flush=True)
         pd.DataFrame(rows).to_csv(out / "stages.csv", index=False)
     table = pd.DataFrame(rows)
     print(" ".join(f"minutes_{r.stage}={r.seconds / 60:.2f}" for r in table.itertuples())
           + f" minutes_total={table.seconds.sum() / 60:.2f}")
+    trained = (table.seconds - table.report_seconds).cumsum() / 60
+    print(" ".join(f"trained_{stage}={minutes:.2f}" for stage, minutes in zip(table.stage, trained)))
+
+
+def host_matmul_us(repeats: int = 300) -> float:
+    """The host's speed: the median microseconds of a 32 x 512 by 512 x 512 float32 product on one thread (the
+    512-wide actor's hidden layer on a polish batch); 287 us in the fastest hour seen, 457 us in a slow one."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    a, b = torch.randn(32, 512), torch.randn(512, 512)
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        a @ b
+        times.append(time.perf_counter() - start)
+    torch.set_num_threads(threads)
+    return 1e6 * sorted(times)[repeats // 2]
+
+
+def report_seconds(run: Path) -> float:
+    """The final report's wall seconds in an ``ahc-train`` run (its ``timing.csv``); 0 for a run without one."""
+    timing = run / "timing.csv"
+    if not timing.is_file():
+        return 0.0
+    phases = pd.read_csv(timing).set_index("phase")["seconds"]
+    return float(phases.get("final_report", 0.0))
 
 
 if __name__ == "__main__":

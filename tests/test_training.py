@@ -136,13 +136,19 @@ def test_training_after_imitating_the_mpc_starts_from_the_imitated_actor(tmp_pat
     at frame 0 as the first candidate, policy.json records the imitation, ahc-evaluate reproduces the final
     numbers. The closed loops run in two processes (imitation.workers, one history each)."""
     out = tmp_path / "imitated"
+    start = time.perf_counter()
     proc = _train(out, "agent=td3_error", "env.observe_drive=true", "imitation=mpc", "imitation.records=2",
                   "imitation.duration=60", "imitation.iterations=2", "imitation.epochs=2", "imitation.workers=2",
                   "train.total_frames=800",
                   "train.eval_every=800", "agent.actor_warmup=1000")
+    wall = time.perf_counter() - start
     assert proc.returncode == 0, proc.stderr
     table = pd.read_csv(out / "imitation.csv")
     assert table["followed"].tolist() == ["teacher", "actor"] and table["pairs"].tolist() == [1202, 2404]
+    # timing.csv: every phase in order, the imitation's own iterations inside its phase, the whole inside the call
+    timing = pd.read_csv(out / "timing.csv").set_index("phase")["seconds"]
+    assert timing.index.tolist() == ["pool", "imitation", "polish", "trainer", "learning_curve", "final_report"]
+    assert (timing >= 0).all() and timing["imitation"] >= table["seconds"].sum() and timing.sum() <= wall
     validation = pd.read_csv(out / "validation.csv")
     assert sorted(validation["frames"].unique()) == [0, 800]
     first = validation[validation["frames"] == 0]["compensation_pct"].to_numpy()

@@ -72,10 +72,12 @@ class ObservationScale(nn.Module):
         self.history = layout.history
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        if not self.unread:
-            return (obs.unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2) / self.scale
-        features = ((obs * self.keep).unflatten(-1, (self.history, -1)) @ self.frame_map).flatten(-2)
-        return features * self.keep / self.scale
+        return (self._frames(obs) if not self.unread else self._frames(obs * self.keep) * self.keep) / self.scale
+
+    def _frames(self, obs: torch.Tensor) -> torch.Tensor:
+        """The frame map applied to each frame, as one 2-D product (what ``matmul`` does without gradients; with
+        them, on the env's transposed observation, it would broadcast the map over the batch instead)."""
+        return (obs.reshape(-1, self.frame_map.shape[0]) @ self.frame_map).reshape(obs.shape)
 
     def input_matrix(self) -> torch.Tensor:
         """(n_obs, n_obs): features = obs @ input_matrix()."""

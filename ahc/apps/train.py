@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from pathlib import Path
 
 import hydra
@@ -190,7 +191,17 @@ def build_training_estimator(node, env_node) -> tuple[EstimatorConfig, str]:
 def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: dict | None = None) -> dict:
     """Train, select and evaluate; returns {state, metrics}. choices: Hydra's group choices (noise,
     disturbance) for the metrics table. The ``logger`` group's tracker gets the training scalars, the
-    config (logger.log_hparams) and the final metrics (logger.log_final)."""
+    config (logger.log_hparams) and the final metrics (logger.log_final). ``timing.csv``: the wall seconds of each
+    phase from this call's start: pool (the config and the training pool), imitation, polish, trainer (the agent, the
+    validation histories, the RL loop with its validations and the policy's export), learning_curve, final_report
+    (the held-out evaluation into metrics.csv, not training); a resumed run's are its own."""
+    clock, timing = time.perf_counter(), []
+
+    def lap(phase: str) -> None:
+        nonlocal clock
+        timing.append({"phase": phase, "seconds": time.perf_counter() - clock})
+        clock = time.perf_counter()
+
     tracking = build_logger_config(cfg.get("logger"))  # absent (a run saved before the group): csv
     torch.set_num_threads(int(cfg.threads))
     torch.manual_seed(int(cfg.seed))
@@ -243,6 +254,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
     pool, pool_rows = training_pool(train_seas, seas, models[train_sea], train_cfg, env_cfg.dt, int(cfg.seed), preview,
                                     winch.max_rope_speed)
     atomic_write_csv(out / "pool.csv", pool_rows)
+    lap("pool")
     print(f"training pool: {train_cfg.pool_records} histories of {train_cfg.pool_duration:g} s "
           f"({train_seas.kind}) synthesised in {pool_rows.attrs['synthesis_s']:.1f} s; {out / 'pool.csv'}")
     base_spec = None if agent_cfg.base is None else base_law_spec(agent_cfg.base, env_cfg.dt, env_cfg.u_max)
@@ -259,6 +271,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
         init, imitation_table = imitated_policy(imitation, agent_cfg, env_cfg, winch, pool, pool_rows, layout,
                                                 preview, spectra, settle_s, int(cfg.seed), refusals)
         atomic_write_csv(out / "imitation.csv", imitation_table)
+    lap("imitation")
     polish = build(PolishConfig, cfg.get("polish") or {}, "polish")
     if polish.kind != "none" and resume_path is None:  # a resumed run's checkpoint holds the actor
         refusals = {f"estimator={estimator.kind}": estimator.kind != "none"}
@@ -266,6 +279,7 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
                                              base_law, refusals, noise=noise, disturbance=dist, sensor=sensor,
                                              actuator=actuator, plants=plants)
         atomic_write_csv(out / "polish.csv", polish_table)
+    lap("polish")
     agent = make_agent(agent_cfg, env_cfg.u_max, train_cfg.envs, layout=layout, init_policy=init,
                        plant_keys=len(plants.ranges))
     meta = {"dt": env_cfg.dt, "n_substeps": env_cfg.n_substeps, "u_max": env_cfg.u_max, "agent": agent_cfg.kind,
@@ -316,8 +330,10 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
             log_hparams(trainer.logger, cfg)
         log_scalars(trainer.logger, {"pool_synthesis_s": pool_rows.attrs["synthesis_s"]}, step=0)
         state = trainer.run(meta, progress=bool(cfg.progress))
+        lap("trainer")
         validation = pd.read_csv(out / "validation.csv") if (out / "validation.csv").is_file() else None
         write_learning_curve(out / "learning_curve.rrd", pd.read_csv(out / "learning_curve.csv"), validation=validation)
+        lap("learning_curve")
         policy, _ = load_policy(out / "policy")
         exo = held_out(cfg.final, "final")
         rollout = run_actor(policy, exo, winch, env_cfg.n_substeps, env_cfg.u_max, preview=preview,
@@ -335,6 +351,8 @@ def train(cfg: DictConfig, out: Path, resume_path: Path | None = None, choices: 
                               ("actuator_latency_s", actuator.latency_s)):
             table[column] = value  # as ahc-evaluate's columns
         atomic_write_csv(out / "metrics.csv", table)
+        lap("final_report")
+        atomic_write_csv(out / "timing.csv", pd.DataFrame(timing))
         if tracking.log_final:
             log_scalars(trainer.logger, final_scalars(table), step=state.frames)
         failed = False
