@@ -14,18 +14,23 @@ own folder under ``--out`` and starting from the one before (docs/training.md, "
   400 steps at lr 5e-5.
 
 ``--workers N`` (default 1) splits the imitation's closed loops among N processes (``imitation.workers``); with
-``qp: batch`` each block of histories is its own QP, so the labels depend on N. ``--width W`` (default 512, the shipped actors') sets both hidden layers of the actor in every
-stage (session 31 measured 256).
+``qp: batch`` each block of histories is its own QP, so the labels depend on N. ``--width W`` (default 512, the
+shipped actors') sets both hidden layers of the actor in every stage (session 31 measured 256).
 
 None runs its 800-2,400 TD3 frames (they only warmed a critic that nothing used) and every final report is on
-3000 s histories. Each stage's wall time goes to ``<out>/stages.csv`` (stage, seconds, report_seconds: the final
-report's part, from the stage's ``timing.csv``; ``ahc-fold`` has none, host_matmul_us: the host's speed just before
-the stage, the median microseconds of a 32 x 512 by 512 x 512 product on one thread, command); the last lines print
-``minutes_<stage>=`` for each and ``minutes_total=``, then ``trained_<stage>=``: the minutes from the chain's start
-to that stage's policy, the final reports left out (goal 4 counts the training, not the evaluation after it). ``<out>/polish_fold/policy`` is the policy;
-``ahc-evaluate --config-name suite controller=policy controller.path=<out>/polish_fold/policy`` scores it. The
-host's speed moves within a day by up to 1.65x (docs/benchmarks.md, "The gradient polish"): compare runs made
-together.
+3000 s histories. Each stage goes to a row of ``<out>/stages.csv``:
+
+- ``seconds``: its wall time;
+- ``report_seconds``: its final report's part, from the stage's ``timing.csv`` (``ahc-fold`` has none);
+- ``host_matmul_us``: the host's speed just before the stage, the median microseconds of a 32 x 512 by 512 x 512
+  product on one thread;
+- ``command``.
+
+The last lines print ``minutes_<stage>=`` for each and ``minutes_total=``, then ``trained_<stage>=``: the minutes
+from the chain's start to that stage's policy, the final reports left out (goal 4 counts the training, not the
+evaluation after it). ``<out>/polish_fold/policy`` is the policy; ``ahc-evaluate --config-name suite
+controller=policy controller.path=<out>/polish_fold/policy`` scores it. The host's speed moves within a day by up to
+2.3x (docs/benchmarks.md): compare runs made together, or by their ``host_matmul_us``.
 """
 
 from __future__ import annotations
@@ -112,7 +117,7 @@ def main() -> None:
 
 def host_matmul_us(repeats: int = 300) -> float:
     """The host's speed: the median microseconds of a 32 x 512 by 512 x 512 float32 product on one thread (the
-    512-wide actor's hidden layer on a polish batch); 287 us in the fastest hour seen, 457 us in a slow one."""
+    512-wide actor's hidden layer on a polish batch); 287 us in the fastest hour seen, 662 us in the slowest."""
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     a, b = torch.randn(32, 512), torch.randn(512, 512)
