@@ -1,14 +1,21 @@
 """Benchmark: seconds per step of the gradient polish (`ahc.agents.polish`) for actors of 1, 16 and 64 frames.
 
-    .venv/bin/python bench/polish_speed.py [--steps 10] [--threads 1] [--histories 1,16,64] [--profile]
+    .venv/bin/python bench/polish_speed.py [--actor fold|residual] [--steps 10] [--threads 1] [--histories 1,16,64]
+                                           [--profile]
 
 Each row is what ``ahc-train ... polish=gradient`` spends on one Adam step: ``polish.envs`` = 32 episodes of 30 s
-(300 steps of 0.1 s, 10 sub-steps each) from rest, forward with gradients through the env's torch kernel, the base
-law (``agent.base=lqi``) and TorchRL's ``CatFrames``, then the backward pass; and one no-gradient episode batch
-(a validation's quarter). The actor is ``ddpg_allsea``'s shape (256 x 256, a linear path, error features, the
-drive's signals and the load pressure) at a fresh initialisation; the pool is 8 histories of three wave components
-(the timing does not depend on the sea). ``--profile`` prints cProfile's 25 most expensive functions of the
-gradient steps. Last line: ``polish_s_per_step_h<H>=`` for each history.
+(300 steps of 0.1 s, 10 sub-steps each) from rest, forward with gradients through the env's torch kernel and
+TorchRL's ``CatFrames``, then the backward pass; and one no-gradient episode batch (a validation's quarter). The
+actor, at a fresh initialisation, has the shape of
+
+- ``fold`` (the default): the shipped ``ddpg_allsea`` since session 28, 512 x 512 with a linear path, error
+  features and the drive's signals;
+- ``residual``: session 27's ``ddpg_allsea``, 256 x 256 and bias-free with a linear path, the drive's signals, the
+  load pressure and the LQI as its base law (the numbers of sessions 26-27).
+
+The pool is 8 histories of three wave components (the timing does not depend on the sea). ``--profile`` prints
+cProfile's 25 most expensive functions of the gradient steps. Last line: ``polish_s_per_step_h<H>=`` for each
+history.
 """
 
 from __future__ import annotations
@@ -43,13 +50,17 @@ def wave_pool(records: int = 8, seconds: float = 400.0) -> RecordedHeave:
                          DT)
 
 
-def setup(history: int):
-    """(actor, make_env(seed)) as ``ahc-train``'s polish builds them for ``ddpg_allsea``'s layout."""
-    env_cfg = EnvConfig(episode_steps=STEPS, observe_drive=True, observe_pressure=True, kernel="torch")
+def setup(history: int, shape: str = "fold"):
+    """(actor, make_env(seed)) as ``ahc-train``'s polish builds them for the ``shape`` of actor (module docstring)."""
+    residual = shape == "residual"
+    env_cfg = EnvConfig(episode_steps=STEPS, observe_drive=True, observe_pressure=residual, kernel="torch")
     winch = WinchParams()
-    law = build_controller(base_law_spec("lqi", DT, env_cfg.u_max), winch)
-    layout = ObservationLayout(drive=True, pressure=True, base=True, history=history)
-    actor = make_actor(env_cfg.u_max, layout=layout, features="error", bias=False, out_init=1e-4, skip=True)
+    law = build_controller(base_law_spec("lqi", DT, env_cfg.u_max), winch) if residual else None
+    layout = ObservationLayout(drive=True, pressure=residual, base=residual, history=history)
+    if residual:
+        actor = make_actor(env_cfg.u_max, layout=layout, features="error", bias=False, out_init=1e-4, skip=True)
+    else:
+        actor = make_actor(env_cfg.u_max, hidden=(512, 512), layout=layout, features="error", skip=True)
     pool = wave_pool()
 
     def make_env(seed: int):
@@ -58,9 +69,9 @@ def setup(history: int):
     return actor, make_env
 
 
-def seconds_per_step(history: int, steps: int, profile: bool) -> tuple[float, float]:
+def seconds_per_step(history: int, steps: int, profile: bool, shape: str = "fold") -> tuple[float, float]:
     """(gradient step, no-gradient batch) wall seconds, each the mean over ``steps`` after one warm-up."""
-    actor, make_env = setup(history)
+    actor, make_env = setup(history, shape)
     episode_errors(actor, make_env(0), STEPS, SETTLE).mean().backward()  # warm-up
     profiler = cProfile.Profile() if profile else None
     start = time.perf_counter()
@@ -82,6 +93,7 @@ def seconds_per_step(history: int, steps: int, profile: bool) -> tuple[float, fl
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--actor", choices=("fold", "residual"), default="fold")
     parser.add_argument("--steps", type=int, default=10)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--histories", default="1,16,64")
@@ -90,7 +102,7 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     results = {}
     for history in (int(h) for h in args.histories.split(",")):
-        grad, plain = seconds_per_step(history, args.steps, args.profile)
+        grad, plain = seconds_per_step(history, args.steps, args.profile, args.actor)
         results[history] = grad
         print(f"history {history:3d}: {grad:.3f} s per gradient step, {plain:.3f} s per no-gradient batch "
               f"({ENVS} episodes of {STEPS * DT:g} s, {args.threads} thread(s))", flush=True)
