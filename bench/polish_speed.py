@@ -1,7 +1,7 @@
 """Benchmark: seconds per step of the gradient polish (`ahc.agents.polish`) for actors of 1, 16 and 64 frames.
 
     .venv/bin/python bench/polish_speed.py [--actor fold|residual] [--steps 10] [--threads 1] [--histories 1,16,64]
-                                           [--profile]
+                                           [--profile] [--workers 1,2]
 
 Each row is what ``ahc-train ... polish=gradient`` spends on one Adam step: ``polish.envs`` = 32 episodes of 30 s
 (300 steps of 0.1 s, 10 sub-steps each) from rest, forward with gradients through the env's torch kernel and
@@ -16,6 +16,10 @@ actor, at a fresh initialisation, has the shape of
 The pool is 8 histories of three wave components (the timing does not depend on the sea). ``--profile`` prints
 cProfile's 25 most expensive functions of the gradient steps. Last line: ``polish_s_per_step_h<H>=`` for each
 history.
+
+``--workers 1,2`` times instead the whole of ``polish_actor`` (``polish.workers`` = each count in turn, twice, the
+counts alternating): ``--steps`` iterations with a validation before and after them. Last line:
+``polish_s_per_iteration_w<W>_h<H>=``, the faster of the two runs' wall seconds per iteration.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ import torch
 from torchrl.envs import Compose, TransformedEnv
 
 from ahc.agents.networks import make_actor
-from ahc.agents.polish import episode_errors
+from ahc.agents.polish import PolishConfig, episode_errors, polish_actor
 from ahc.agents.training import observation_transforms
 from ahc.config import base_law_spec, build_controller
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
@@ -63,8 +67,8 @@ def setup(history: int, shape: str = "fold"):
         actor = make_actor(env_cfg.u_max, hidden=(512, 512), layout=layout, features="error", skip=True)
     pool = wave_pool()
 
-    def make_env(seed: int):
-        env = HeaveCompensationEnv(pool, env_cfg, winch, batch_size=ENVS, seed=seed)
+    def make_env(seed: int, envs: int = ENVS):
+        env = HeaveCompensationEnv(pool, env_cfg, winch, batch_size=envs, seed=seed)
         return TransformedEnv(env, Compose(*observation_transforms(env_cfg, history, law)))
     return actor, make_env
 
@@ -91,6 +95,16 @@ def seconds_per_step(history: int, steps: int, profile: bool, shape: str = "fold
     return grad, (time.perf_counter() - start) / steps
 
 
+def seconds_per_iteration(history: int, steps: int, workers: int, shape: str = "fold") -> float:
+    """Wall seconds per iteration of ``polish_actor`` with ``workers``: ``steps`` iterations and two validations."""
+    actor, make_env = setup(history, shape)
+    cfg = PolishConfig(kind="gradient", loss="compensation", iterations=steps, envs=ENVS, horizon_s=STEPS * DT,
+                       settle_s=SETTLE * DT, validate_every=steps, workers=workers)
+    start = time.perf_counter()
+    polish_actor(actor, make_env, cfg, DT)
+    return (time.perf_counter() - start) / steps
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--actor", choices=("fold", "residual"), default="fold")
@@ -98,8 +112,19 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--histories", default="1,16,64")
     parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--workers", default=None, help="comma-separated polish.workers to time polish_actor with")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    if args.workers:
+        counts, best = [int(w) for w in args.workers.split(",")], {}
+        for history in (int(h) for h in args.histories.split(",")):
+            for _ in range(2):
+                for w in counts:
+                    seconds = seconds_per_iteration(history, args.steps, w, args.actor)
+                    best[w, history] = min(seconds, best.get((w, history), math.inf))
+                    print(f"history {history:3d}, {w} worker(s): {seconds:.3f} s per iteration", flush=True)
+        print(" ".join(f"polish_s_per_iteration_w{w}_h{h}={s:.3f}" for (w, h), s in best.items()))
+        return
     results = {}
     for history in (int(h) for h in args.histories.split(",")):
         grad, plain = seconds_per_step(history, args.steps, args.profile, args.actor)

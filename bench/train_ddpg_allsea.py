@@ -1,6 +1,7 @@
 """Benchmark: the wall time of training ``ddpg_allsea`` from scratch, stage by stage (issue 15's goal 4).
 
-    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--workers N] [--width W] [--out DIR]
+    .venv/bin/python bench/train_ddpg_allsea.py [--chain shipped|direct] [--workers N] [--polish-workers N]
+        [--width W] [--out DIR]
 
 Runs a chain of ``ahc-train`` and ``ahc-fold`` commands one after the other, each on one thread, each stage in its
 own folder under ``--out`` and starting from the one before (docs/training.md, "The whole chain from scratch"):
@@ -14,7 +15,9 @@ own folder under ``--out`` and starting from the one before (docs/training.md, "
   400 steps at lr 5e-5.
 
 ``--workers N`` (default 1) splits the imitation's closed loops among N processes (``imitation.workers``); with
-``qp: batch`` each block of histories is its own QP, so the labels depend on N. ``--width W`` (default 512, the
+``qp: batch`` each block of histories is its own QP, so the labels depend on N. ``--polish-workers N`` (default 1)
+splits each polish step's episodes and validation among N processes (``polish.workers``); each block of episodes after
+the first draws from its own seed, so the steps depend on N. ``--width W`` (default 512, the
 shipped actors') sets both hidden layers of the actor in every stage (session 31 measured 256).
 
 None runs its 800-2,400 TD3 frames (they only warmed a critic that nothing used) and every final report is on
@@ -77,15 +80,18 @@ CHAINS = {
 }
 
 
-def commands(chain: str, out: Path, workers: int = 1, width: int = 512) -> list[tuple[str, list[str]]]:
-    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``; workers: the imitation's; width:
-    the actor's hidden layers."""
+def commands(chain: str, out: Path, workers: int = 1, width: int = 512, polish_workers: int = 1
+             ) -> list[tuple[str, list[str]]]:
+    """The (stage, command) pairs of ``chain``, each writing into ``out / stage``; workers: the imitation's;
+    polish_workers: each polish's; width: the actor's hidden layers."""
     result = []
     for stage, app, overrides, source, key in CHAINS[chain]:
         overrides = overrides.replace("agent.actor_hidden=[512,512]", f"agent.actor_hidden=[{width},{width}]")
         start = [f"{key}={out / source / 'policy'}"] if source else []
         if stage == "imitation" and workers != 1:
             start.append(f"imitation.workers={workers}")
+        if stage.startswith("polish") and polish_workers != 1:
+            start.append(f"polish.workers={polish_workers}")
         result.append((stage, [str(BIN / app), *overrides.split(), *start, f"hydra.run.dir={out / stage}"]))
     return result
 
@@ -94,12 +100,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--chain", choices=sorted(CHAINS), default="shipped")
     parser.add_argument("--workers", type=int, default=1, help="the imitation's processes (imitation.workers)")
+    parser.add_argument("--polish-workers", type=int, default=1, help="each polish's processes (polish.workers)")
     parser.add_argument("--width", type=int, default=512, help="the actor's hidden layers (agent.actor_hidden)")
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
     out = (args.out or Path(f"runs/bench/ddpg_allsea_{args.chain}")).resolve()
     rows = []
-    for stage, command in commands(args.chain, out, args.workers, args.width):
+    for stage, command in commands(args.chain, out, args.workers, args.width, args.polish_workers):
         speed = host_matmul_us()
         print(f"{stage}: {shlex.join(command)} (host: {speed:.0f} us per product)", flush=True)
         start = time.perf_counter()

@@ -2,6 +2,7 @@
 difference's, a polish lowers a detuned actor's error and keeps its best validated iterate, and bad settings are
 refused by key."""
 
+import copy
 import dataclasses
 import math
 
@@ -12,7 +13,7 @@ import torch
 
 from ahc.agents import AgentConfig, load_policy, make_agent
 from ahc.agents.export import resolve_policy_path
-from ahc.agents.polish import PolishConfig, episode_errors, polish_actor
+from ahc.agents.polish import BLOCK_SEED, PolishConfig, episode_errors, polish_actor
 from ahc.envs import EnvConfig, HeaveCompensationEnv, RecordedHeave
 from ahc.envs.observation import ObservationLayout
 from ahc.plant.distribution import PlantDistribution
@@ -41,8 +42,8 @@ def _pool(records=4, seconds=400.0):
 def _env_factory(pool, steps, envs, plants=None, dtype=torch.float64):
     cfg = EnvConfig(episode_steps=steps, initial_state="zero", observe_drive=True, observe_pressure=True,
                     kernel="torch")
-    return lambda seed: HeaveCompensationEnv(pool, cfg, WinchParams(), batch_size=envs, dtype=dtype, seed=seed,
-                                             plants=plants)
+    return lambda seed, n=envs: HeaveCompensationEnv(pool, cfg, WinchParams(), batch_size=n, dtype=dtype, seed=seed,
+                                                     plants=plants)
 
 
 def _assert_gradient_is_the_central_difference(actor, make_env, weights, h, steps=60, settle=10):
@@ -163,10 +164,47 @@ def test_polishing_lowers_a_detuned_actors_error_and_keeps_its_best_validation(l
     assert len(steps) == 20 and (steps["kept_episodes"] == 4).all()
 
 
+def test_a_step_split_between_two_processes_is_the_mean_gradient_of_all_its_episodes():
+    """With workers = 2 a step of 5 episodes runs as blocks of 2 and 3 in two processes (the second block drawn from
+    its own seed). Its loss and its gradient's norm are those of one process's backward pass through the mean loss
+    of all five episodes (not the mean of the two blocks' means); the validation after it, half of it run in the
+    child, is that of the actor after the same Adam step (the child is sent the new weights); and the validation
+    before any step is the one-worker validation."""
+    policy, _ = load_policy(ONE_FRAME)
+    agent = make_agent(CFG, 10.0, 2, layout=ObservationLayout(drive=True, pressure=True), init_policy=policy)
+    actor = agent.actor.double()
+    make_env = _env_factory(_pool(), 100, 5)
+    cfg = PolishConfig(kind="gradient", loss="log", iterations=1, lr=1e-3, envs=5, horizon_s=10.0, settle_s=2.0,
+                       clip=1e9, validate_every=1)
+    start = copy.deepcopy(actor.state_dict())
+    one = polish_actor(actor, make_env, cfg, DT).set_index("stage")
+    actor.load_state_dict(start)
+    two = polish_actor(actor, make_env, dataclasses.replace(cfg, workers=2), DT).set_index("stage")
+    actor.load_state_dict(start)
+    actor.zero_grad(set_to_none=True)
+    rel = torch.cat([episode_errors(actor, make_env(1, 2), 100, 20),
+                     episode_errors(actor, make_env(1 + BLOCK_SEED, 3), 100, 20)])
+    loss = rel.log().mean()
+    loss.backward()
+    norm = torch.linalg.vector_norm(torch.stack([p.grad.norm() for p in actor.parameters()]))
+    torch.optim.Adam(actor.parameters(), lr=cfg.lr).step()
+    with torch.no_grad():
+        after = torch.cat([episode_errors(actor, make_env(1_000_000 + i), 100, 20) for i in range(4)]).log().mean()
+    step, validation = two.loc["step"], two.loc[["validation"]].set_index("iteration")
+    assert step["kept_episodes"] == 5
+    assert step["loss"] == pytest.approx(float(loss), rel=1e-12)
+    assert step["grad_norm"] == pytest.approx(float(norm), rel=1e-9)
+    assert step["loss"] != pytest.approx(one.loc["step"]["loss"], rel=1e-6)  # other episodes than one worker's
+    assert validation.loc[1, "validation_loss"] == pytest.approx(float(after), rel=1e-9)
+    assert validation.loc[1, "validation_loss"] != pytest.approx(validation.loc[0, "validation_loss"], rel=1e-6)
+    pd.testing.assert_frame_equal(one.loc[["validation"]].iloc[:1], two.loc[["validation"]].iloc[:1])
+
+
 @pytest.mark.parametrize("key, value, message", [
     ("kind", "adam", r"polish.kind must be one of \['none', 'gradient'\], got 'adam'"),
     ("loss", "mse", r"polish.loss must be one of \['log', 'compensation', 'power'\], got 'mse'"),
     ("iterations", 0, "polish.iterations must be an integer >= 1"),
+    ("workers", 0, "polish.workers must be an integer >= 1, got 0"),
     ("lr", -1e-4, "polish.lr must be a finite number > 0"),
     ("max_error", float("nan"), "polish.max_error must be a finite number > 0"),
     ("power", 0.0, r"polish.power must be a number in \(0, 1\], got 0.0"),

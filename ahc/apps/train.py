@@ -154,8 +154,8 @@ def polished_policy(polish: PolishConfig, agent_cfg: AgentConfig, env_cfg, winch
         load_actor_weights(actor, init)
     episode = dataclasses.replace(env_cfg, episode_steps=round(polish.horizon_s / env_cfg.dt), kernel="torch")
 
-    def make_env(i: int) -> EnvBase:  # the torch kernel: gradients through the winch, the base law, the frames
-        env = HeaveCompensationEnv(pool, episode, winch, batch_size=polish.envs,
+    def make_env(i: int, envs: int) -> EnvBase:  # the torch kernel: gradients through the winch, base law, frames
+        env = HeaveCompensationEnv(pool, episode, winch, batch_size=envs,
                                    seed=9_000_000 + 1_000_003 * seed + i, **env_kw)
         transforms = observation_transforms(env_cfg, agent_cfg.history, base_law)
         return TransformedEnv(env, Compose(*transforms)) if transforms else env

@@ -16,3 +16,4 @@ max_error: 0.5
 clip: 1.0
 validate_every: 25
 power: 0.5          # loss: power, the mean of (e_rms / z_rms)^power (1: compensation; towards 0: as log)
+workers: 1          # processes each step's episodes and the validation's batches are split among (2 on 2 cores)
