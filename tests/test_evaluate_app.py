@@ -192,9 +192,10 @@ def test_the_shipped_every_sea_policy_without_preview_beats_the_pd_and_the_lqi_i
 
 
 def test_the_shipped_preview_policy_beats_the_pd_in_beam_seas_behind_a_predictor_that_starts_at_once(tmp_path):
-    # docs/training.md ("Polishing td3_preview"): on these 400 s beam seas (seed 0) td3_preview gives 98.57 / 89.38 /
-    # 71.36 / 62.91 % behind its predictor (startup_order 6, the one it was polished behind: policy.json's), 95.67 /
-    # 86.68 / 66.61 / 56.90 % behind the one that holds for the first 68.8 s, the PD 87.60 / 79.84 / 58.71 / 49.54 %
+    # On these 400 s beam seas (seed 0) the td3_preview shipped since session 32 (docs/training.md, "Two processes for
+    # the polish") gives 98.87 / 89.38 / 71.19 / 62.86 % behind its predictor (startup_order 6, the one it was
+    # polished behind: policy.json's), 96.55 / 86.87 / 66.56 / 56.82 % behind the one that holds for the first 68.8 s,
+    # the PD 87.60 / 79.84 / 58.71 / 49.54 %
     runs = {"pd": ["controller=pd"], "td3_preview": ["controller=td3_preview"],
             "hold": ["controller=td3_preview", "controller.predictor.startup_order=0"],
             "trained": ["controller=policy", "controller.path=builtin:td3_preview", "controller.name=td3_preview"]}

@@ -89,7 +89,7 @@ agent:
   alpha_lr: 0.0003
   base: null
   actor_warmup: 10000
-  init_policy: builtin:td3_preview
+  init_policy: /work/main/runs/s32/pw2/polish_log/policy
   critic_plant: false
 noise:
   kind: none
@@ -149,6 +149,8 @@ polish:
   max_error: 0.5
   clip: 1.0
   validate_every: 25
+  power: 0.5
+  workers: 2
 logger:
   kind: csv
   exp_name: logs
@@ -163,7 +165,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 800
+  total_frames: 0
   frames_per_batch: 800
   init_random_frames: 0
   utd_ratio: 1.0
@@ -172,7 +174,7 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 800
+  eval_every: 20000
   checkpoint_every: 20000
   select_on: all
 validation:
@@ -185,7 +187,7 @@ validation:
   plants: 0
   plant_ends: false
 final:
-  duration: 10000.0
+  duration: 3000
   seeds:
   - 2000
   headings:

@@ -55,6 +55,7 @@ env:
   reward: paper
   reward_scale: 0.05
   observe_drive: true
+  observe_pressure: false
 agent:
   kind: td3
   critic: paper
@@ -80,6 +81,7 @@ agent:
   - 512
   actor_skip: true
   history: 1
+  history_inputs: all
   policy_noise: 0.02
   noise_clip: 0.05
   policy_delay: 2
@@ -88,6 +90,7 @@ agent:
   base: null
   actor_warmup: 5000
   init_policy: null
+  critic_plant: false
 noise:
   kind: none
 sensor:
@@ -130,6 +133,7 @@ train_seas:
   - 90.0
   - 180.0
   slew_deg: null
+  sampling: random
 train_plant:
   kind: fixed
 imitation:
@@ -149,14 +153,19 @@ imitation:
       startup_refit_every: 5.0
     eps: 1.0e-05
     max_iter: 4000
+    qp: batch
     latency_compensation: none
   kind: dagger
   iterations: 1
   records: 16
   duration: 1000.0
+  privileged_s: 0.0
   epochs: 30
   lr: 0.001
   batch_size: 256
+  workers: 2
+polish:
+  kind: none
 logger:
   kind: csv
   exp_name: logs
@@ -171,7 +180,7 @@ settle_s: 5.0
 train:
   sea_state: moderate
   envs: 8
-  total_frames: 2400
+  total_frames: 0
   frames_per_batch: 800
   init_random_frames: 0
   utd_ratio: 1.0
@@ -180,7 +189,7 @@ train:
   pool_scale:
   - 1.0
   - 1.0
-  eval_every: 2400
+  eval_every: 20000
   checkpoint_every: 20000
   select_on: all
 validation:
@@ -191,8 +200,9 @@ validation:
   - 135
   - 90
   plants: 0
+  plant_ends: false
 final:
-  duration: 10000.0
+  duration: 3000
   seeds:
   - 2000
   headings:
