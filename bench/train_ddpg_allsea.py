@@ -124,7 +124,7 @@ def main() -> None:
 
 def host_matmul_us(repeats: int = 300) -> float:
     """The host's speed: the median microseconds of a 32 x 512 by 512 x 512 float32 product on one thread (the
-    512-wide actor's hidden layer on a polish batch); 287 us in the fastest hour seen, 662 us in the slowest."""
+    512-wide actor's hidden layer on a polish batch); 196 us in the fastest hour seen, 662 us in the slowest."""
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     a, b = torch.randn(32, 512), torch.randn(512, 512)

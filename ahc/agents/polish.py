@@ -128,9 +128,8 @@ def polish_actor(actor: TensorDictSequential, make_env: Callable[[int, int], Env
         part = step_parts[block]
         rel = episode_errors(actor, make_env(iteration + BLOCK_SEED * block, part.stop - part.start), steps, settle)
         keep = rel.detach() < cfg.max_error ** 2
-        if not keep.any():
-            return rel.detach().numpy(), None
-        return rel.detach().numpy(), [g.numpy() for g in torch.autograd.grad(episode_loss(rel[keep]), params)]
+        grads = torch.autograd.grad(episode_loss(rel[keep]), params) if keep.any() else None
+        return rel.detach().numpy(), None if grads is None else [g.numpy() for g in grads]
 
     def work(worker: int, kind: str, iteration: int, weights: list[np.ndarray]):
         """One worker's share of a validation or a step, on the parent's current ``weights``."""
@@ -170,7 +169,7 @@ def polish_actor(actor: TensorDictSequential, make_env: Callable[[int, int], Env
             row = {"stage": "step", "iteration": it, "kept_episodes": int(keep.sum()),
                    "median_pct": float(comp.median()), "worst_pct": float(comp.min())}
             if keep.any():
-                weighted = [(int((r < cfg.max_error ** 2).sum()), g) for r, g in results if g is not None]
+                weighted = [(int(keep[part].sum()), g) for part, (_, g) in zip(step_parts, results) if g is not None]
                 grads = weighted[0][1] if len(weighted) == 1 else [  # the mean over all kept episodes
                     sum(n * g[j] for n, g in weighted) / int(keep.sum()) for j in range(len(params))]
                 for p, g in zip(params, grads):
